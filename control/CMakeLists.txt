@@ -1,0 +1,4 @@
+file(GLOB AEROBAT_CONTROL_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+aerobat_add_module(control
+  SOURCES ${AEROBAT_CONTROL_SRCS}
+  PUBLIC_DEPS aerobat::core)

@@ -1,0 +1,6 @@
+aerobat_add_module(core
+  SOURCES
+    src/config.cpp
+    src/random.cpp
+    src/trajectory.cpp
+  PUBLIC_DEPS Eigen3::Eigen ${AEROBAT_YAML_TARGET})

@@ -1,0 +1,4 @@
+file(GLOB AEROBAT_MIDDLEWARE_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+aerobat_add_module(middleware
+  SOURCES ${AEROBAT_MIDDLEWARE_SRCS}
+  PUBLIC_DEPS aerobat::core Threads::Threads)

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The one list of Debian packages aerobat needs (DESIGN.md §2). Idempotent: does nothing when
+# every package is present. Non-interactive; run as root (or with sudo available).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libceres-dev liboctomap-dev libdynamicedt3d-dev libpcl-dev libopencv-dev
+  libompl-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libboost-dev libreaderwriterqueue-dev rt-tests
+  clang-format
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} package(s): ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y --no-install-recommends "${missing[@]}"

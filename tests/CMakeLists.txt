@@ -1,0 +1,21 @@
+# One test binary per source file, so modules developed side by side never block each other.
+# aerobat_add_test_dir(<module> LIBS ...)
+function(aerobat_add_test_dir module)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  foreach(src ${srcs})
+    get_filename_component(stem ${src} NAME_WE)
+    aerobat_add_gtest(${module}_${stem} SOURCES ${src} LIBS ${ARG_LIBS})
+  endforeach()
+endfunction()
+
+aerobat_add_test_dir(core LIBS aerobat::core)
+foreach(m middleware sim estimation mapping planning control integration)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
+    add_subdirectory(${m})
+  endif()
+endforeach()
+
+if(AEROBAT_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
