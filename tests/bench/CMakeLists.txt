@@ -1,0 +1,12 @@
+# One Google Benchmark binary per tests/bench/bench_*.cpp; run them all with `make bench`.
+find_package(Boost REQUIRED)
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${bench_srcs})
+  get_filename_component(stem ${src} NAME_WE)
+  add_executable(${stem} ${src})
+  target_include_directories(${stem} SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+  target_link_libraries(${stem} PRIVATE aerobat_flags aerobat::core aerobat::middleware aerobat::sim
+    aerobat::estimation aerobat::mapping aerobat::planning aerobat::control
+    Ceres::ceres aerobat_opencv aerobat_octomap aerobat_pcl aerobat_ompl
+    benchmark::benchmark Threads::Threads)
+endforeach()
