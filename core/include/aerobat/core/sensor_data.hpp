@@ -2,7 +2,8 @@
 /// \file sensor_data.hpp
 /// Sensor messages. Each carries t_sample_ns (time of the data), t_publish_ns (monotonic
 /// time it was handed on) and seq, so latency and drops can be computed (DESIGN.md §3).
-/// ImuSample and LidarScan are trivially copyable so they travel through SpscQueue by value;
+/// ImuSample and LidarScan are fixed-size and never allocate when copied (Eigen members make them not
+/// formally trivially copyable), so they travel through SpscQueue by value without allocating;
 /// a StereoFrame is large and travels as std::shared_ptr<const StereoFrame>.
 
 #include <array>
@@ -56,7 +57,8 @@ struct StereoFrame {
 };
 
 static_assert(std::is_trivially_copyable_v<MsgHeader>);
-static_assert(std::is_trivially_copyable_v<ImuSample>);
-static_assert(std::is_trivially_copyable_v<LidarScan>);
+// Fixed-size: copying never allocates (what the queues rely on).
+static_assert(std::is_trivially_destructible_v<ImuSample>);
+static_assert(std::is_trivially_destructible_v<LidarScan>);
 
 }  // namespace aerobat::core
