@@ -1,0 +1,72 @@
+#pragma once
+/// \file cli.hpp
+/// Command-line contract of the `aerobat` executable (DESIGN.md §5). Parsing only: every
+/// malformed argument throws core::ConfigError with a one-line message before anything runs.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aerobat/core/time.hpp"
+
+namespace aerobat::apps {
+
+/// `--inject overrun:TASK:every=K:ms=M`: task TASK spends M extra ms on every K-th cycle.
+struct OverrunInjection {
+  std::string task;
+  long every = 0;
+  double extra_ms = 0.0;
+};
+
+struct RunArgs {
+  std::string mission = "config/missions/default.yaml";
+  std::string clock = "realtime";  ///< realtime | lockstep
+  std::optional<unsigned long> seed;
+  std::string out_dir;             ///< empty: no output files
+  std::vector<std::string> sets;   ///< key=value overrides, in order
+  std::vector<OverrunInjection> injections;
+  bool no_dds = false;
+  bool quiet = false;
+};
+
+struct CampaignArgs {
+  std::string mission;
+  long runs = 0;
+  std::vector<std::pair<std::string, std::vector<std::string>>> varies;  ///< key -> values
+  std::vector<std::string> sets;
+  long jobs = 1;
+  std::string out_dir;
+  unsigned long seed = 1;  ///< seed of run i is seed + i
+};
+
+struct MonitorArgs {
+  long domain = 0;
+  double duration_s = 0.0;  ///< 0: until Ctrl-C
+  bool once = false;
+  bool json = false;
+};
+
+struct RenderArgs {
+  std::string world;
+  double x = 0, y = 0, z = 0, yaw = 0;
+  std::string out_dir;
+  std::vector<std::string> sets;  ///< camera.* overrides
+};
+
+struct TrimArgs {
+  std::string airframe;
+  double speed_mps = 0.0;
+};
+
+/// Parse helpers, public for tests.
+[[nodiscard]] RunArgs parseRunArgs(const std::vector<std::string>& args);
+[[nodiscard]] CampaignArgs parseCampaignArgs(const std::vector<std::string>& args);
+[[nodiscard]] MonitorArgs parseMonitorArgs(const std::vector<std::string>& args);
+[[nodiscard]] RenderArgs parseRenderArgs(const std::vector<std::string>& args);
+[[nodiscard]] TrimArgs parseTrimArgs(const std::vector<std::string>& args);
+[[nodiscard]] OverrunInjection parseInjection(const std::string& text);
+
+/// The usage text printed by `aerobat --help`.
+[[nodiscard]] const char* usageText();
+
+}  // namespace aerobat::apps

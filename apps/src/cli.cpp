@@ -1,0 +1,263 @@
+#include "aerobat/apps/cli.hpp"
+
+#include <charconv>
+#include <sstream>
+
+#include "aerobat/core/config.hpp"
+
+namespace aerobat::apps {
+namespace {
+
+using core::ConfigError;
+
+/// Walks an argument list; values of flags are taken with value().
+class ArgCursor {
+ public:
+  explicit ArgCursor(const std::vector<std::string>& args) : args_(args) {}
+  [[nodiscard]] bool done() const { return i_ >= args_.size(); }
+  const std::string& next() { return args_[i_++]; }
+  const std::string& value(const std::string& flag) {
+    if (done()) throw ConfigError(flag + ": missing value");
+    return next();
+  }
+
+ private:
+  const std::vector<std::string>& args_;
+  std::size_t i_ = 0;
+};
+
+double toDouble(const std::string& flag, const std::string& text) {
+  double v = 0.0;
+  const auto* end = text.data() + text.size();
+  const auto res = std::from_chars(text.data(), end, v);
+  if (text.empty() || res.ec != std::errc() || res.ptr != end) {
+    throw ConfigError(flag + ": '" + text + "' is not a number");
+  }
+  return v;
+}
+
+long toLong(const std::string& flag, const std::string& text, long lo, long hi) {
+  long v = 0;
+  const auto* end = text.data() + text.size();
+  const auto res = std::from_chars(text.data(), end, v);
+  if (text.empty() || res.ec != std::errc() || res.ptr != end) {
+    throw ConfigError(flag + ": '" + text + "' is not an integer");
+  }
+  if (v < lo || v > hi) {
+    throw ConfigError(flag + ": " + text + " is out of range (allowed: " + std::to_string(lo) + " to " +
+                      std::to_string(hi) + ")");
+  }
+  return v;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream is(text);
+  while (std::getline(is, part, sep)) parts.push_back(part);
+  if (!text.empty() && text.back() == sep) parts.emplace_back();
+  return parts;
+}
+
+void checkSet(const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set '" + kv + "': expected key=value (e.g. planner.rate_hz=10)");
+  }
+}
+
+[[noreturn]] void unknownFlag(const std::string& command, const std::string& flag) {
+  throw ConfigError(command + ": unknown argument '" + flag + "' (see aerobat --help)");
+}
+
+}  // namespace
+
+OverrunInjection parseInjection(const std::string& text) {
+  const std::string what = "--inject '" + text + "'";
+  const auto parts = split(text, ':');
+  if (parts.size() != 4 || parts[0] != "overrun") {
+    throw ConfigError(what + ": expected overrun:TASK:every=K:ms=M");
+  }
+  OverrunInjection inj;
+  inj.task = parts[1];
+  if (inj.task.empty()) throw ConfigError(what + ": empty task name");
+  if (parts[2].rfind("every=", 0) != 0) throw ConfigError(what + ": expected every=K as the third field");
+  if (parts[3].rfind("ms=", 0) != 0) throw ConfigError(what + ": expected ms=M as the fourth field");
+  inj.every = toLong(what + " every", parts[2].substr(6), 1, 1'000'000'000);
+  inj.extra_ms = toDouble(what + " ms", parts[3].substr(3));
+  if (!(inj.extra_ms > 0.0 && inj.extra_ms <= 10'000.0)) {
+    throw ConfigError(what + ": ms must be in (0, 10000]");
+  }
+  return inj;
+}
+
+RunArgs parseRunArgs(const std::vector<std::string>& args) {
+  RunArgs r;
+  ArgCursor c(args);
+  bool have_mission = false;
+  while (!c.done()) {
+    const std::string& a = c.next();
+    if (a == "--clock") {
+      r.clock = c.value(a);
+      if (r.clock != "realtime" && r.clock != "lockstep") {
+        throw ConfigError("--clock: '" + r.clock + "' is not allowed (allowed: realtime, lockstep)");
+      }
+    } else if (a == "--seed") {
+      r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, 2'000'000'000));
+    } else if (a == "--out") {
+      r.out_dir = c.value(a);
+    } else if (a == "--set") {
+      r.sets.push_back(c.value(a));
+      checkSet(r.sets.back());
+    } else if (a == "--inject") {
+      r.injections.push_back(parseInjection(c.value(a)));
+    } else if (a == "--no-dds") {
+      r.no_dds = true;
+    } else if (a == "--quiet") {
+      r.quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      unknownFlag("run", a);
+    } else if (!have_mission) {
+      r.mission = a;
+      have_mission = true;
+    } else {
+      throw ConfigError("run: only one mission file may be given (got '" + r.mission + "' and '" + a + "')");
+    }
+  }
+  return r;
+}
+
+CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
+  CampaignArgs r;
+  ArgCursor c(args);
+  while (!c.done()) {
+    const std::string& a = c.next();
+    if (a == "--runs") {
+      r.runs = toLong(a, c.value(a), 1, 100'000);
+    } else if (a == "--vary") {
+      const std::string& kv = c.value(a);
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size()) {
+        throw ConfigError("--vary '" + kv + "': expected key=v1,v2,... (e.g. sensor=lidar,stereo)");
+      }
+      auto values = split(kv.substr(eq + 1), ',');
+      for (const auto& v : values) {
+        if (v.empty()) throw ConfigError("--vary '" + kv + "': empty value in the list");
+      }
+      r.varies.emplace_back(kv.substr(0, eq), values);
+    } else if (a == "--set") {
+      r.sets.push_back(c.value(a));
+      checkSet(r.sets.back());
+    } else if (a == "--jobs") {
+      r.jobs = toLong(a, c.value(a), 1, 64);
+    } else if (a == "--out") {
+      r.out_dir = c.value(a);
+    } else if (a == "--seed") {
+      r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, 2'000'000'000));
+    } else if (!a.empty() && a[0] == '-') {
+      unknownFlag("campaign", a);
+    } else if (r.mission.empty()) {
+      r.mission = a;
+    } else {
+      throw ConfigError("campaign: only one mission file may be given");
+    }
+  }
+  if (r.mission.empty()) throw ConfigError("campaign: a mission file is required");
+  if (r.runs == 0) throw ConfigError("campaign: --runs N is required");
+  if (r.out_dir.empty()) throw ConfigError("campaign: --out DIR is required");
+  return r;
+}
+
+MonitorArgs parseMonitorArgs(const std::vector<std::string>& args) {
+  MonitorArgs r;
+  ArgCursor c(args);
+  while (!c.done()) {
+    const std::string& a = c.next();
+    if (a == "--domain") {
+      r.domain = toLong(a, c.value(a), 0, 232);
+    } else if (a == "--duration") {
+      r.duration_s = toDouble(a, c.value(a));
+      if (!(r.duration_s > 0.0)) throw ConfigError("--duration: must be > 0 seconds");
+    } else if (a == "--once") {
+      r.once = true;
+    } else if (a == "--json") {
+      r.json = true;
+    } else {
+      unknownFlag("monitor", a);
+    }
+  }
+  return r;
+}
+
+RenderArgs parseRenderArgs(const std::vector<std::string>& args) {
+  RenderArgs r;
+  ArgCursor c(args);
+  bool have_pose = false;
+  while (!c.done()) {
+    const std::string& a = c.next();
+    if (a == "--pose") {
+      const std::string& p = c.value(a);
+      const auto parts = split(p, ',');
+      if (parts.size() != 4) throw ConfigError("--pose '" + p + "': expected x,y,z,yaw");
+      r.x = toDouble("--pose x", parts[0]);
+      r.y = toDouble("--pose y", parts[1]);
+      r.z = toDouble("--pose z", parts[2]);
+      r.yaw = toDouble("--pose yaw", parts[3]);
+      have_pose = true;
+    } else if (a == "--out") {
+      r.out_dir = c.value(a);
+    } else if (a == "--set") {
+      r.sets.push_back(c.value(a));
+      checkSet(r.sets.back());
+    } else if (!a.empty() && a[0] == '-') {
+      unknownFlag("render", a);
+    } else if (r.world.empty()) {
+      r.world = a;
+    } else {
+      throw ConfigError("render: only one world file may be given");
+    }
+  }
+  if (r.world.empty()) throw ConfigError("render: a world file is required");
+  if (!have_pose) throw ConfigError("render: --pose x,y,z,yaw is required");
+  if (r.out_dir.empty()) throw ConfigError("render: --out DIR is required");
+  return r;
+}
+
+TrimArgs parseTrimArgs(const std::vector<std::string>& args) {
+  TrimArgs r;
+  ArgCursor c(args);
+  while (!c.done()) {
+    const std::string& a = c.next();
+    if (a == "--speed") {
+      r.speed_mps = toDouble(a, c.value(a));
+      if (!(r.speed_mps > 0.0)) throw ConfigError("--speed: must be > 0 m/s");
+    } else if (!a.empty() && a[0] == '-') {
+      unknownFlag("trim", a);
+    } else if (r.airframe.empty()) {
+      r.airframe = a;
+    } else {
+      throw ConfigError("trim: only one airframe file may be given");
+    }
+  }
+  if (r.airframe.empty()) throw ConfigError("trim: an airframe file is required");
+  if (r.speed_mps == 0.0) throw ConfigError("trim: --speed V is required");
+  return r;
+}
+
+const char* usageText() {
+  return R"(aerobat — real-time autonomy for aerobatic fixed-wing UAVs
+
+usage:
+  aerobat run [MISSION.yaml] [--clock realtime|lockstep] [--seed N] [--out DIR]
+              [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--no-dds] [--quiet]
+  aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
+              [--jobs J] [--seed N] --out DIR
+  aerobat monitor [--domain N] [--duration S] [--once] [--json]
+  aerobat render WORLD.yaml --pose x,y,z,yaw --out DIR [--set camera.key=value]...
+  aerobat trim AIRFRAME.yaml --speed V
+
+`run` without a mission flies config/missions/default.yaml in real time.
+)";
+}
+
+}  // namespace aerobat::apps

@@ -1,0 +1,87 @@
+#include "aerobat/apps/cli.hpp"
+
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "aerobat/core/config.hpp"
+
+namespace aerobat::apps {
+namespace {
+
+std::string errorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const core::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Cli, RunDefaultsAndFlags) {
+  const RunArgs d = parseRunArgs({});
+  EXPECT_EQ(d.mission, "config/missions/default.yaml");
+  EXPECT_EQ(d.clock, "realtime");
+  const RunArgs r = parseRunArgs({"m.yaml", "--clock", "lockstep", "--seed", "7", "--out", "o", "--set",
+                                  "sensor=stereo", "--set", "goal.position=[1,2,3]", "--no-dds", "--quiet",
+                                  "--inject", "overrun:planning:every=5:ms=150"});
+  EXPECT_EQ(r.mission, "m.yaml");
+  EXPECT_EQ(r.clock, "lockstep");
+  EXPECT_EQ(r.seed.value(), 7u);
+  EXPECT_EQ(r.sets.size(), 2u);
+  EXPECT_TRUE(r.no_dds && r.quiet);
+  ASSERT_EQ(r.injections.size(), 1u);
+  EXPECT_EQ(r.injections[0].task, "planning");
+  EXPECT_EQ(r.injections[0].every, 5);
+  EXPECT_DOUBLE_EQ(r.injections[0].extra_ms, 150.0);
+}
+
+TEST(Cli, RunRejectsBadArguments) {
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--clock", "fast"}); }),
+            "--clock: 'fast' is not allowed (allowed: realtime, lockstep)");
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--seed", "x"}); }), "--seed: 'x' is not an integer");
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--set", "novalue"}); }),
+            "--set 'novalue': expected key=value (e.g. planner.rate_hz=10)");
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--frobnicate"}); }),
+            "run: unknown argument '--frobnicate' (see aerobat --help)");
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--out"}); }), "--out: missing value");
+}
+
+TEST(Cli, InjectionSyntaxErrorsNameTheProblem) {
+  EXPECT_EQ(errorOf([] { (void)parseInjection("overrun:planning:5:150"); }),
+            "--inject 'overrun:planning:5:150': expected every=K as the third field");
+  EXPECT_EQ(errorOf([] { (void)parseInjection("crash:planning"); }),
+            "--inject 'crash:planning': expected overrun:TASK:every=K:ms=M");
+  EXPECT_EQ(errorOf([] { (void)parseInjection("overrun:planning:every=0:ms=5"); }),
+            "--inject 'overrun:planning:every=0:ms=5' every: 0 is out of range (allowed: 1 to 1000000000)");
+  EXPECT_EQ(errorOf([] { (void)parseInjection("overrun:planning:every=2:ms=-1"); }),
+            "--inject 'overrun:planning:every=2:ms=-1': ms must be in (0, 10000]");
+}
+
+TEST(Cli, CampaignVaryLists) {
+  const CampaignArgs c = parseCampaignArgs({"m.yaml", "--runs", "10", "--vary", "sensor=lidar,stereo", "--vary",
+                                            "planner.horizon=time,frontier_midpoint", "--out", "o", "--jobs", "2"});
+  ASSERT_EQ(c.varies.size(), 2u);
+  EXPECT_EQ(c.varies[0].first, "sensor");
+  EXPECT_EQ(c.varies[0].second, (std::vector<std::string>{"lidar", "stereo"}));
+  EXPECT_EQ(c.jobs, 2);
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--out", "o"}); }), "campaign: --runs N is required");
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--runs", "2", "--out", "o", "--vary", "sensor="}); }),
+            "--vary 'sensor=': expected key=v1,v2,... (e.g. sensor=lidar,stereo)");
+}
+
+TEST(Cli, RenderAndTrimAndMonitor) {
+  const RenderArgs r = parseRenderArgs({"w.yaml", "--pose", "1,2,1.5,0.3", "--out", "d"});
+  EXPECT_DOUBLE_EQ(r.z, 1.5);
+  EXPECT_DOUBLE_EQ(r.yaw, 0.3);
+  EXPECT_EQ(errorOf([] { (void)parseRenderArgs({"w.yaml", "--pose", "1,2", "--out", "d"}); }),
+            "--pose '1,2': expected x,y,z,yaw");
+  EXPECT_DOUBLE_EQ(parseTrimArgs({"a.yaml", "--speed", "6"}).speed_mps, 6.0);
+  EXPECT_EQ(errorOf([] { (void)parseTrimArgs({"a.yaml"}); }), "trim: --speed V is required");
+  const MonitorArgs m = parseMonitorArgs({"--once", "--json", "--duration", "3", "--domain", "4"});
+  EXPECT_TRUE(m.once && m.json);
+  EXPECT_EQ(m.domain, 4);
+}
+
+}  // namespace
+}  // namespace aerobat::apps
