@@ -1,0 +1,64 @@
+#pragma once
+/// \file horizon_selector.hpp
+/// Horizon point selection: where along the time-parametrised smoothed RRT path the direct
+/// transcription's end state goes (thesis §4.3, and §6.4 for the mapping variants). One
+/// interface, one implementation per method, chosen by `planner.horizon`.
+
+#include <cstdint>
+#include <memory>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "aerobat/core/time.hpp"
+#include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/planning/path_timed.hpp"
+#include "aerobat/planning/planning_options.hpp"
+
+namespace aerobat::planning {
+
+/// Which rule produced a horizon point.
+enum class HorizonRule : std::uint8_t {
+  kTimeHorizon,         ///< the point at T_H along the path (thesis §4.3)
+  kGoal,                ///< the path reaches the goal before T_H: the goal
+  kPathEnd,             ///< the path ends before T_H short of the goal (approximate RRT)
+  kFrontierMidpoint,    ///< mean cell of the first frontier the path crosses (thesis §6.4.1)
+  kFrontierIntersection,  ///< where the predicted-map path crosses a frontier (thesis §6.4.3)
+};
+
+const char* horizonRuleName(HorizonRule r) noexcept;
+
+struct HorizonPoint {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< position, m
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  ///< velocity (path tangent × v(s)), m/s
+  double t_s = 0.0;                               ///< time along the path
+  double s_m = 0.0;                               ///< arc length along the path
+  HorizonRule rule = HorizonRule::kTimeHorizon;
+};
+
+/// Everything a selector may look at besides the path. Frontier selectors (later issue) will
+/// add the current frontier groups here, e.g. `std::shared_ptr<const mapping::FrontierSet>
+/// frontiers` holding each group's cells and mean cell (thesis §6.3), computed on `map`.
+struct HorizonContext {
+  std::shared_ptr<const mapping::MapSnapshot> map;   ///< map the path was planned on (may be null)
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  ///< mission goal, m
+  double goal_tolerance_m = 0.5;                     ///< the end of the path counts as the goal within this
+  double time_horizon_s = 1.0;                       ///< T_H
+  Eigen::Vector3d p_vehicle_W = Eigen::Vector3d::Zero();  ///< current (predicted) vehicle position
+  core::TimeNs t_now_ns = 0;                         ///< planning cycle time (monotonic ns)
+};
+
+class HorizonSelector {
+ public:
+  virtual ~HorizonSelector() = default;
+  /// Pick the horizon point on `path` (non-empty). Called from the planning task only.
+  virtual HorizonPoint select(const TimedPath& path, const HorizonContext& context) = 0;
+  [[nodiscard]] virtual HorizonMethod method() const noexcept = 0;
+};
+
+/// The selector for `options.method`. Throws core::ConfigError for a method that is not
+/// implemented yet (frontier_midpoint, frontier_prediction: the frontier issue), so a mission
+/// asking for one fails before the run starts.
+std::unique_ptr<HorizonSelector> makeHorizonSelector(const HorizonOptions& options);
+
+}  // namespace aerobat::planning
