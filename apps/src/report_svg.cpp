@@ -39,7 +39,7 @@ struct MapFrame {
 void drawGrid(std::ostringstream& os, const ReportGrid& g, const MapFrame& f, std::uint8_t value,
               const std::string& fill) {
   if (g.cells.empty()) return;
-  os << "<g fill=\"" << fill << "\" stroke=\"none\">\n";
+  os << "<g fill=\"" << fill << "\" stroke=\"none\" shape-rendering=\"crispEdges\">\n";
   for (int r = 0; r < g.height; ++r) {
     int c = 0;
     while (c < g.width) {
@@ -102,16 +102,12 @@ void drawTimings(std::ostringstream& os, const std::vector<TaskTiming>& tasks, d
     os << "<rect x=\"" << fmt(left + 110) << "\" y=\"" << fmt(y0 + 4) << "\" width=\"" << fmt(width - 120)
        << "\" height=\"" << fmt(row_h - 14) << "\" fill=\"#f4f4f4\"/>\n";
     unsigned long long peak = 1;
-    for (const auto& b : t.histogram) peak = std::max(peak, b.second);
-    double prev = 0.0;
-    for (const auto& [upper, count] : t.histogram) {
-      if (count > 0) {
-        const double xa = xOf(std::max(prev, 1.0)), xb = std::max(xOf(upper), xa + 1.0);
-        const double h = (row_h - 16) * std::sqrt(static_cast<double>(count) / static_cast<double>(peak));
-        os << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y0 + row_h - 10 - h) << "\" width=\"" << fmt(xb - xa)
-           << "\" height=\"" << fmt(h) << "\" fill=\"#4c72b0\"/>";
-      }
-      prev = upper;
+    for (const auto& b : t.histogram) peak = std::max(peak, b.count);
+    for (const auto& b : t.histogram) {
+      const double xa = xOf(std::max(b.lo_us, 1.0)), xb = std::max(xOf(b.hi_us), xa + 1.0);
+      const double h = (row_h - 16) * std::sqrt(static_cast<double>(b.count) / static_cast<double>(peak));
+      os << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y0 + row_h - 10 - h) << "\" width=\"" << fmt(xb - xa)
+         << "\" height=\"" << fmt(h) << "\" fill=\"#4c72b0\"/>";
     }
     const double xd = xOf(t.deadline_us);
     os << "<line x1=\"" << fmt(xd) << "\" y1=\"" << fmt(y0 + 2) << "\" x2=\"" << fmt(xd) << "\" y2=\""

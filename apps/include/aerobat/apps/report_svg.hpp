@@ -23,13 +23,20 @@ struct ReportGrid {
   std::vector<std::uint8_t> cells;
 };
 
+/// One histogram bucket: [lo_us, hi_us) holds `count` values.
+struct HistogramBin {
+  double lo_us = 0.0;
+  double hi_us = 0.0;
+  unsigned long long count = 0;
+};
+
 struct TaskTiming {
   std::string name;
   double deadline_us = 0.0;
   double p50_us = 0.0, p99_us = 0.0, max_us = 0.0;
   unsigned long long cycles = 0, misses = 0;
-  /// Histogram: (bucket upper bound in µs, count), ascending.
-  std::vector<std::pair<double, unsigned long long>> histogram;
+  /// Non-empty histogram buckets, ascending.
+  std::vector<HistogramBin> histogram;
 };
 
 struct ReportData {

@@ -1,0 +1,55 @@
+#pragma once
+/// \file messages.hpp
+/// Messages between the stack's tasks (DESIGN.md §3: each carries t_sample, t_publish, seq).
+/// Fixed-size ones travel by value; big or shared ones as std::shared_ptr<const T>.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "aerobat/core/sensor_data.hpp"
+#include "aerobat/core/trajectory.hpp"
+#include "aerobat/core/vehicle_state.hpp"
+
+namespace aerobat::apps {
+
+/// The simulator's ground truth at one sim step.
+struct TruthSample {
+  core::MsgHeader header;
+  core::StateVector x = core::StateVector::Zero();
+  core::InputVector u_applied = core::InputVector::Zero();  ///< after the airframe's limits
+  double clearance_m = 0.0;  ///< distance of the c.o.m. to the nearest wall, floor or ceiling
+};
+
+/// The estimator's state at t_sample, with the actuator entries from servo feedback.
+struct EstimateMsg {
+  core::MsgHeader header;
+  core::StateVector x = core::StateVector::Zero();
+  /// Variances of [attitude (rad²), velocity, position]; zero for the truth pass-through.
+  Eigen::Matrix<double, 9, 1> cov_diag = Eigen::Matrix<double, 9, 1>::Zero();
+  bool valid = false;
+};
+
+/// The control task's output.
+struct CommandMsg {
+  core::MsgHeader header;
+  core::InputVector u = core::InputVector::Zero();
+  std::uint64_t policy_seq = 0;  ///< planning cycle of the policy in use; 0 when holding
+  bool holding = true;           ///< no valid policy: level-flight hold
+};
+
+/// What one planning cycle did, for telemetry, the report and summary.json.
+struct PlanRecord {
+  core::MsgHeader header;
+  bool feasible = false;
+  double solve_ms = 0.0;      ///< transcription solve time
+  double cycle_ms = 0.0;      ///< whole planning cycle
+  double max_defect = 0.0;
+  double max_obstacle_violation_m = 0.0;
+  std::vector<Eigen::Vector3d> rrt_path;
+  std::vector<Eigen::Vector3d> smoothed_path;  ///< sampled
+  core::Trajectory trajectory;                 ///< empty when the cycle produced none
+};
+
+}  // namespace aerobat::apps

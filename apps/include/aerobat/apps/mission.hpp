@@ -1,0 +1,101 @@
+#pragma once
+/// \file mission.hpp
+/// A mission file (DESIGN.md §5 keys) loaded, overridden with `--set`, validated and resolved
+/// into everything a run needs — world, airframe, trim, sensor and planner options, task
+/// timing — before any thread starts. Every error is a core::ConfigError naming the file (or
+/// `--set`), the dotted key, the bad value and what is allowed.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "aerobat/middleware/task_config.hpp"
+#include "aerobat/planning/planning_options.hpp"
+#include "aerobat/sim/airframe.hpp"
+#include "aerobat/sim/sensor_options.hpp"
+#include "aerobat/sim/trim.hpp"
+#include "aerobat/sim/world.hpp"
+
+namespace aerobat::apps {
+
+/// Names of the stack's tasks (DESIGN.md §4), in the executor's tie order.
+inline const std::vector<std::string> kTaskNames = {"sim",      "estimation", "mapping", "planning",
+                                                    "control",  "monitor",    "telemetry"};
+
+struct StartOptions {
+  Eigen::Vector3d position_W = Eigen::Vector3d(0, 0, 1.5);
+  double yaw_rad = 0.0;
+  double speed_mps = 6.0;
+};
+
+struct GoalOptions {
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();
+  double tolerance_m = 0.5;
+};
+
+/// Uniform ± perturbation of the initial state (thesis §6.6.5: ±0.2 m, ±0.1 rad).
+struct PerturbationOptions {
+  double position_m = 0.2;
+  double orientation_rad = 0.1;
+};
+
+/// TVLQR weights (thesis §5.2.2 defaults).
+struct ControlOptions {
+  Eigen::Matrix<double, 16, 1> Q = Eigen::Matrix<double, 16, 1>::Constant(10.0);
+  Eigen::Matrix<double, 4, 1> R = Eigen::Matrix<double, 4, 1>::Constant(1.0);
+  Eigen::Matrix<double, 16, 1> Qf = Eigen::Matrix<double, 16, 1>::Constant(1.0);
+};
+
+struct DdsOptions {
+  bool enabled = true;
+  int domain = 0;
+  std::string interface = "lo";  ///< network interface Cyclone DDS uses (DESIGN.md §6)
+};
+
+struct Mission {
+  std::string name;
+  std::filesystem::path file;
+  unsigned long seed = 1;
+  std::filesystem::path world_path;
+  std::filesystem::path airframe_path;
+  StartOptions start;
+  GoalOptions goal;
+  PerturbationOptions perturbation;
+  double time_limit_s = 60.0;
+  std::string sensor = "lidar";     ///< lidar | stereo
+  std::string map = "known";        ///< known | observed
+  std::string estimator = "truth";  ///< truth | imu | ukf
+  int sim_substeps = 4;             ///< RK4 sub-steps per sim step
+
+  sim::ImuOptions imu;
+  sim::LidarOptions lidar;
+  sim::CameraOptions camera;
+  planning::PlanningOptions planner;
+  ControlOptions control;
+  DdsOptions dds;
+  std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
+
+  // Resolved at load time.
+  std::shared_ptr<const sim::World> world;
+  sim::AirframeParams airframe;
+  sim::TrimResult trim;  ///< level flight at start.speed_mps
+
+  [[nodiscard]] const middleware::TaskConfig& task(const std::string& name) const { return tasks.at(name); }
+  /// Multi-line description printed once at start.
+  [[nodiscard]] std::string describe() const;
+};
+
+/// Default timing of each task on a 2-core machine (documented in the README).
+[[nodiscard]] middleware::TaskConfig defaultTaskConfig(const std::string& name);
+
+/// Load `path`, apply `sets` (`key.sub=value`, in order), validate, and resolve the world,
+/// airframe and trim. `seed_override` replaces the mission's seed when given.
+[[nodiscard]] Mission loadMission(const std::filesystem::path& path, const std::vector<std::string>& sets,
+                                  std::optional<unsigned long> seed_override = std::nullopt);
+
+}  // namespace aerobat::apps

@@ -1,0 +1,54 @@
+#pragma once
+/// \file run_outputs.hpp
+/// The files `aerobat run --out DIR` leaves (DESIGN.md §5): summary.json, trajectory.csv,
+/// timing.csv, events.jsonl, map.bt, report.svg — and the summary figures they share.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "aerobat/apps/mission.hpp"
+#include "aerobat/apps/report_svg.hpp"
+#include "aerobat/apps/telemetry_task.hpp"
+#include "aerobat/middleware/task_stats.hpp"
+
+namespace aerobat::apps {
+
+/// Non-empty buckets of one task's execution-time histogram.
+using TimingHistogram = std::vector<HistogramBin>;
+
+struct RunSummary {
+  std::string mission;
+  unsigned long seed = 0;
+  std::string clock;
+  std::string outcome;
+  bool success = false;
+  double goal_distance_m = 0.0;
+  double flight_time_s = 0.0;
+  double min_clearance_m = 0.0;
+  double position_rmse_m = 0.0;
+  double final_position_error_m = 0.0;
+  long long solves = 0, feasible = 0;
+  double solve_p50_ms = 0.0, solve_p99_ms = 0.0, cycle_p99_ms = 0.0;
+  std::vector<middleware::TaskStatsSnapshot> tasks;
+  std::vector<TimingHistogram> histograms;  ///< parallel to tasks
+  std::vector<std::string> setup_report;
+  bool dds_active = false;
+  std::uint64_t dropped_logs = 0;
+  Eigen::Vector3d collision_p_W = Eigen::Vector3d::Zero();
+};
+
+/// Fill the estimation and planner figures of `s` from the flight log.
+void summariseLog(const FlightLog& log, RunSummary& s);
+
+[[nodiscard]] std::string summaryJson(const RunSummary& s);
+
+/// Write every output file into `dir` (created). Throws std::runtime_error naming a file that
+/// could not be written.
+void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, const FlightLog& log,
+                     const RunSummary& summary);
+
+/// Print the end-of-run summary table.
+void printSummaryTable(const RunSummary& s);
+
+}  // namespace aerobat::apps

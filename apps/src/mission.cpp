@@ -1,0 +1,161 @@
+#include "aerobat/apps/mission.hpp"
+
+#include <sstream>
+
+#include "aerobat/core/config.hpp"
+
+namespace aerobat::apps {
+
+using core::ConfigError;
+using core::ConfigNode;
+
+middleware::TaskConfig defaultTaskConfig(const std::string& name) {
+  // Placement on 2 cores: CPU 0 runs the 100 Hz loop (sim, estimation, control); CPU 1 the
+  // heavy, slower work (mapping, planning). Monitor and telemetry float. Priorities only take
+  // effect where SCHED_FIFO is permitted.
+  using middleware::TaskConfig;
+  if (name == "sim") return TaskConfig::make(name, 100.0, 10.0, 90, 0);
+  if (name == "estimation") return TaskConfig::make(name, 100.0, 5.0, 70, 0);
+  if (name == "mapping") return TaskConfig::make(name, 20.0, 50.0, 50, 1);
+  if (name == "planning") return TaskConfig::make(name, 5.0, 200.0, 40, 1);
+  if (name == "control") return TaskConfig::make(name, 100.0, 5.0, 80, 0);
+  if (name == "monitor") return TaskConfig::make(name, 10.0, 100.0, 30, -1);
+  if (name == "telemetry") return TaskConfig::make(name, 20.0, 50.0, 0, -1);
+  throw ConfigError("unknown task '" + name + "'");
+}
+
+namespace {
+
+template <int N>
+Eigen::Matrix<double, N, 1> readDiag(const ConfigNode& node, const std::string& key,
+                                     const Eigen::Matrix<double, N, 1>& fallback) {
+  std::vector<double> def(fallback.data(), fallback.data() + N);
+  const auto v = node.getNumbers(key, def, N);
+  Eigen::Matrix<double, N, 1> out;
+  for (int i = 0; i < N; ++i) {
+    if (!(v[i] >= 0.0)) node.fail(key, "weights must be >= 0");
+    out[i] = v[i];
+  }
+  return out;
+}
+
+void readTasks(const ConfigNode& root, Mission& m) {
+  const ConfigNode tasks = root.child("tasks");
+  for (const auto& name : kTaskNames) {
+    m.tasks.emplace(name, middleware::TaskConfig::fromConfig(tasks, name, defaultTaskConfig(name)));
+  }
+}
+
+void checkRates(const ConfigNode& root, const Mission& m) {
+  const double sim_hz = m.task("sim").rateHz();
+  auto divides = [&](double rate_hz, const std::string& key) {
+    const double ratio = sim_hz / rate_hz;
+    if (rate_hz > sim_hz || std::abs(ratio - std::round(ratio)) > 1e-6) {
+      std::ostringstream os;
+      os << "value " << rate_hz << " Hz must divide the sim rate " << sim_hz << " Hz";
+      root.fail(key, os.str());
+    }
+  };
+  divides(m.imu.rate_hz, "sensors.imu.rate_hz");
+  divides(m.lidar.rate_hz, "sensors.lidar.rate_hz");
+  // 30 Hz does not divide 100 Hz: the camera fires on the sim step nearest each frame time.
+  if (m.camera.rate_hz > sim_hz) root.fail("sensors.camera.rate_hz", "must not exceed the sim rate");
+}
+
+}  // namespace
+
+Mission loadMission(const std::filesystem::path& path, const std::vector<std::string>& sets,
+                    std::optional<unsigned long> seed_override) {
+  ConfigNode root = ConfigNode::loadFile(path);
+  for (const auto& s : sets) root.applyOverride(s);
+
+  Mission m;
+  m.file = path;
+  m.name = root.get<std::string>("name", path.stem().string());
+  m.seed = static_cast<unsigned long>(root.getInt("seed", 1, 0, 2'000'000'000));
+  if (seed_override) m.seed = *seed_override;
+  m.world_path = root.getPath("world", "");
+  if (m.world_path.empty()) root.fail("world", "missing required key (a world YAML file)");
+  m.airframe_path = root.getPath("airframe", "");
+  if (m.airframe_path.empty()) root.fail("airframe", "missing required key (an airframe YAML file)");
+
+  const ConfigNode start = root.child("start");
+  m.start.position_W = start.getVec3("position", m.start.position_W);
+  m.start.yaw_rad = start.getNumber("yaw", 0.0, -7.0, 7.0);
+  m.start.speed_mps = start.getNumber("speed", m.start.speed_mps, 1.0, 30.0);
+  const ConfigNode goal = root.child("goal");
+  if (!goal.has("position")) goal.fail("position", "missing required key");
+  m.goal.position_W = goal.getVec3("position", Eigen::Vector3d::Zero());
+  m.goal.tolerance_m = goal.getNumber("tolerance_m", 0.5, 0.01, 100.0);
+  const ConfigNode pert = root.child("initial_perturbation");
+  m.perturbation.position_m = pert.getNumber("position_m", 0.2, 0.0, 5.0);
+  m.perturbation.orientation_rad = pert.getNumber("orientation_rad", 0.1, 0.0, 1.0);
+  m.time_limit_s = root.getNumber("time_limit_s", 60.0, 0.1, 3600.0);
+  m.sensor = root.getEnum("sensor", "lidar", {"lidar", "stereo"});
+  m.map = root.getEnum("map", "known", {"known"});
+  m.estimator = root.getEnum("estimator", "truth", {"truth", "imu"});
+  m.sim_substeps = static_cast<int>(root.child("sim").getInt("substeps", 4, 1, 100));
+
+  const ConfigNode sensors = root.child("sensors");
+  m.imu = sim::ImuOptions::fromConfig(sensors.child("imu"));
+  m.lidar = sim::LidarOptions::fromConfig(sensors.child("lidar"));
+  m.camera = sim::CameraOptions::fromConfig(sensors.child("camera"));
+  m.planner = planning::PlanningOptions::fromConfig(root.child("planner"));
+  const ConfigNode control = root.child("control");
+  m.control.Q = readDiag<16>(control, "Q", m.control.Q);
+  m.control.R = readDiag<4>(control, "R", m.control.R);
+  m.control.Qf = readDiag<16>(control, "Qf", m.control.Qf);
+  for (int i = 0; i < 4; ++i) {
+    if (!(m.control.R[i] > 0.0)) control.fail("R", "weights must be > 0 (R is inverted)");
+  }
+  const ConfigNode dds = root.child("dds");
+  m.dds.enabled = dds.get<bool>("enabled", true);
+  m.dds.domain = static_cast<int>(dds.getInt("domain", 0, 0, 232));
+  m.dds.interface = dds.get<std::string>("interface", "lo");
+  readTasks(root, m);
+  // Aliases the thesis' vocabulary uses: planner.rate_hz and control.rate_hz set the task rates.
+  for (const auto& [block, task] : {std::pair{"planner", "planning"}, std::pair{"control", "control"}}) {
+    const ConfigNode b = root.child(block);
+    if (b.has("rate_hz")) {
+      auto& cfg = m.tasks.at(task);
+      const double hz = b.getNumber("rate_hz", cfg.rateHz(), 0.1, 10'000.0);
+      const bool explicit_task = root.child("tasks").child(task).has("rate_hz");
+      if (explicit_task && std::abs(hz - cfg.rateHz()) > 1e-9) {
+        b.fail("rate_hz", "conflicts with tasks." + std::string(task) + ".rate_hz");
+      }
+      const double deadline_ms = std::min(cfg.deadlineMs(), 1000.0 / hz);
+      cfg = middleware::TaskConfig::make(task, hz, deadline_ms, cfg.priority, cfg.cpu);
+    }
+  }
+  checkRates(root, m);
+  root.rejectUnknownKeys();
+
+  // Resolve the files the mission names; their own errors name their own files.
+  m.world = std::make_shared<const sim::World>(sim::World::loadFile(m.world_path));
+  m.airframe = sim::loadAirframe(m.airframe_path);
+  m.trim = sim::trimLevelFlight(m.airframe, m.start.speed_mps);
+  if (!m.trim.success) {
+    start.fail("speed", "no level-flight trim at " + std::to_string(m.start.speed_mps) + " m/s for airframe '" +
+                            m.airframe.name + "': " + m.trim.message);
+  }
+  auto inside = [&](const Eigen::Vector3d& p) {
+    return !m.world->collides(p, m.airframe.collision_radius_m);
+  };
+  if (!inside(m.start.position_W)) start.fail("position", "is inside or too close to a wall, floor or ceiling");
+  if (!inside(m.goal.position_W)) goal.fail("position", "is inside or too close to a wall, floor or ceiling");
+  return m;
+}
+
+std::string Mission::describe() const {
+  std::ostringstream os;
+  os << "mission " << name << " (" << file.string() << "), seed " << seed << "\n";
+  os << "  world " << world_path.string() << ", airframe " << airframe.name << "\n";
+  os << "  start [" << start.position_W.transpose() << "] yaw " << start.yaw_rad << " rad at " << start.speed_mps
+     << " m/s; goal [" << goal.position_W.transpose() << "] ±" << goal.tolerance_m << " m; limit " << time_limit_s
+     << " s\n";
+  os << "  sensor " << sensor << ", map " << map << ", estimator " << estimator << "\n";
+  for (const auto& n : kTaskNames) os << "  task " << tasks.at(n).describe() << "\n";
+  return os.str();
+}
+
+}  // namespace aerobat::apps

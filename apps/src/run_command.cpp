@@ -1,0 +1,143 @@
+#include "aerobat/apps/run_command.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "aerobat/apps/control_task.hpp"
+#include "aerobat/apps/estimation_task.hpp"
+#include "aerobat/apps/mapping_task.hpp"
+#include "aerobat/apps/sim_task.hpp"
+#include "aerobat/apps/telemetry_task.hpp"
+#include "aerobat/middleware/deadline_monitor.hpp"
+#include "aerobat/middleware/make_executor.hpp"
+
+namespace aerobat::apps {
+namespace {
+
+std::atomic<middleware::Executor*> g_executor{nullptr};
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<middleware::Executor*>::is_always_lock_free);
+
+extern "C" void onSignal(int) {
+  g_interrupted.store(true);
+  if (auto* e = g_executor.load()) e->requestStop();
+}
+
+/// SIGINT/SIGTERM ask the executor to stop for as long as this object lives.
+class SignalGuard {
+ public:
+  explicit SignalGuard(middleware::Executor& e) {
+    g_interrupted.store(false);
+    g_executor.store(&e);
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+    g_executor.store(nullptr);
+  }
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+TimingHistogram histogramOf(const middleware::LatencyHistogram& h) {
+  TimingHistogram out;
+  for (std::size_t i = 0; i < middleware::LatencyHistogram::kBucketCount; ++i) {
+    const auto n = h.bucketCount(i);
+    if (n == 0) continue;
+    const auto lo = middleware::LatencyHistogram::bucketLowNs(i);
+    out.push_back({core::nsToUs(lo), core::nsToUs(lo + middleware::LatencyHistogram::bucketWidthNs(i)), n});
+  }
+  return out;
+}
+
+}  // namespace
+
+RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* log_out) {
+  auto executor = middleware::makeExecutor(args.clock);
+  auto channels = std::make_unique<Channels>();
+  SimTask sim(mission, *channels, [&executor] { executor->requestStop(); });
+  EstimationTask estimation(mission, *channels);
+  MappingTask mapping(mission, *channels);
+  ControlTask control(mission, *channels);
+  middleware::DeadlineMonitor monitor(*executor, mission.task("monitor"));
+  TelemetryTask telemetry(mission, *channels, *executor, monitor.events(), args.quiet);
+  // Tie order in lockstep = add order: the sim samples the world first, telemetry drains last.
+  executor->add(sim);
+  executor->add(estimation);
+  executor->add(mapping);
+  executor->add(control);
+  executor->add(monitor);
+  executor->add(telemetry);
+  for (const auto& inj : args.injections) {
+    executor->injectOverrun(inj.task, static_cast<std::uint64_t>(inj.every),
+                            static_cast<core::TimeNs>(inj.extra_ms * static_cast<double>(core::kNsPerMs)));
+  }
+  executor->setStartedCallback([&](const middleware::Executor& e) {
+    if (args.quiet) return;
+    for (const auto& line : e.setupReport()) std::printf("  %s\n", line.c_str());
+    std::fflush(stdout);
+  });
+
+  {
+    SignalGuard guard(*executor);
+    // Backstop: the sim ends the flight at the time limit; the executor a little later.
+    executor->run(core::secondsToNs(mission.time_limit_s + 1.0));
+  }
+
+  RunSummary s;
+  s.mission = mission.name;
+  s.seed = mission.seed;
+  s.clock = std::string(executor->kind());
+  Outcome o = sim.outcome();
+  if (o == Outcome::kRunning) o = g_interrupted.load() ? Outcome::kAborted : Outcome::kTimeout;
+  s.outcome = outcomeName(o);
+  s.success = o == Outcome::kReached;
+  s.goal_distance_m = (sim.state().segment<3>(core::sx::kPos) - mission.goal.position_W).norm();
+  s.flight_time_s = sim.flightTimeS();
+  s.min_clearance_m = sim.minClearanceM();
+  s.collision_p_W = sim.collisionPoint();
+  s.tasks = executor->snapshots();
+  for (std::size_t i = 0; i < executor->taskCount(); ++i) s.histograms.push_back(histogramOf(executor->stats(i).execTime()));
+  s.setup_report = executor->setupReport();
+  summariseLog(telemetry.log(), s);
+  if (log_out) *log_out = std::move(telemetry.log());
+  return s;
+}
+
+int runCommand(const RunArgs& args) {
+  const Mission mission = loadMission(args.mission, args.sets, args.seed);
+  for (const auto& inj : args.injections) {
+    bool known = false;
+    for (const auto& n : kTaskNames) known |= n == inj.task;
+    if (!known) {
+      throw core::ConfigError("--inject: unknown task '" + inj.task + "' (allowed: " + core::joinWords(kTaskNames) + ")");
+    }
+  }
+  if (!args.quiet) {
+    std::printf("%s", mission.describe().c_str());
+    std::printf("  DDS: off (not built into this version yet)\n");
+    std::printf("flying (%s clock)...\n", args.clock.c_str());
+    std::fflush(stdout);
+  }
+  FlightLog log;
+  const RunSummary s = flyMission(mission, args, &log);
+  if (!args.out_dir.empty()) writeRunOutputs(args.out_dir, mission, log, s);
+  if (!args.quiet) {
+    printSummaryTable(s);
+    if (!args.out_dir.empty()) std::printf("outputs in %s\n", args.out_dir.c_str());
+  }
+  return 0;
+}
+
+}  // namespace aerobat::apps

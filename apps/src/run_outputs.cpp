@@ -1,0 +1,296 @@
+#include "aerobat/apps/run_outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include <octomap/OcTree.h>
+
+#include "aerobat/apps/json_writer.hpp"
+#include "aerobat/apps/report_svg.hpp"
+
+namespace aerobat::apps {
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(idx));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+/// Truth sample at or just before t (the logs share the sim's time stamps).
+const TruthSample* truthAt(const std::vector<TruthSample>& truth, core::TimeNs t) {
+  auto it = std::upper_bound(truth.begin(), truth.end(), t,
+                             [](core::TimeNs v, const TruthSample& s) { return v < s.header.t_sample_ns; });
+  if (it == truth.begin()) return nullptr;
+  return &*(it - 1);
+}
+
+std::ofstream openOut(const std::filesystem::path& p) {
+  std::ofstream f(p);
+  if (!f) throw std::runtime_error("cannot write " + p.string());
+  f.precision(9);
+  return f;
+}
+
+void writeTrajectoryCsv(const std::filesystem::path& p, const FlightLog& log) {
+  auto f = openOut(p);
+  static const char* kState[] = {"x",  "y",  "z",  "roll", "pitch", "yaw", "da", "de",
+                                 "dr", "dt", "vx", "vy",   "vz",    "wx",  "wy", "wz"};
+  f << "t";
+  for (const char* n : kState) f << ",true_" << n;
+  for (const char* n : kState) f << ",est_" << n;
+  f << ",u_a,u_e,u_r,u_t\n";
+  std::size_t ei = 0;
+  for (const auto& t : log.truth) {
+    while (ei + 1 < log.estimates.size() && log.estimates[ei + 1].header.t_sample_ns <= t.header.t_sample_ns) ++ei;
+    f << core::nsToSeconds(t.header.t_sample_ns);
+    for (int i = 0; i < core::kStateDim; ++i) f << "," << t.x[i];
+    const bool have_est = !log.estimates.empty() && log.estimates[ei].header.t_sample_ns <= t.header.t_sample_ns;
+    for (int i = 0; i < core::kStateDim; ++i) {
+      if (have_est) {
+        f << "," << log.estimates[ei].x[i];
+      } else {
+        f << ",";
+      }
+    }
+    for (int i = 0; i < core::kInputDim; ++i) f << "," << t.u_applied[i];
+    f << "\n";
+  }
+}
+
+void writeTimingCsv(const std::filesystem::path& p, const RunSummary& s) {
+  auto f = openOut(p);
+  f << "task,rate_hz,deadline_ms,cycles,deadline_misses,overruns,exec_p50_us,exec_p99_us,exec_max_us,"
+       "jitter_p99_us,bucket_lo_us,bucket_hi_us,count\n";
+  for (std::size_t i = 0; i < s.tasks.size(); ++i) {
+    const auto& t = s.tasks[i];
+    const std::string head = t.name + "," + std::to_string(t.rate_hz) + "," + std::to_string(t.deadline_ms) + "," +
+                             std::to_string(t.cycles) + "," + std::to_string(t.deadline_misses) + "," +
+                             std::to_string(t.overruns) + "," + std::to_string(t.exec_p50_us) + "," +
+                             std::to_string(t.exec_p99_us) + "," + std::to_string(t.exec_max_us) + "," +
+                             std::to_string(t.jitter_p99_us);
+    if (i >= s.histograms.size() || s.histograms[i].empty()) {
+      f << head << ",,,\n";
+      continue;
+    }
+    for (const auto& b : s.histograms[i]) f << head << "," << b.lo_us << "," << b.hi_us << "," << b.count << "\n";
+  }
+}
+
+void writeEventsJsonl(const std::filesystem::path& p, const FlightLog& log) {
+  auto f = openOut(p);
+  for (const auto& e : log.events) {
+    JsonWriter w;
+    w.beginObject()
+        .field("t_s", core::nsToSeconds(e.t_ns))
+        .field("kind", std::string(core::eventKindName(e.kind)))
+        .field("task", std::string(e.taskName()))
+        .field("cycle", static_cast<unsigned long long>(e.cycle));
+    if (e.kind == core::EventKind::kDeadlineMiss || e.kind == core::EventKind::kOverrun) {
+      w.field("exec_ms", core::nsToMs(e.exec_ns)).field("deadline_ms", core::nsToMs(e.deadline_ns));
+    }
+    w.field("value", e.value).field("detail", std::string(e.detailText())).endObject();
+    f << w.str() << "\n";
+  }
+}
+
+/// The map the planner used, as an OctoMap: occupied cells extruded to the wall height.
+void writeMapBt(const std::filesystem::path& p, const Mission& mission, const FlightLog& log) {
+  const double res = mission.world->resolution();
+  octomap::OcTree tree(res);
+  const double h = mission.world->wallHeight();
+  const auto addColumn = [&](double x, double y) {
+    for (double z = 0.5 * res; z < h; z += res) {
+      tree.updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)), true,
+                      true);
+    }
+  };
+  if (log.map) {
+    const auto& g = log.map->grid();
+    for (int r = 0; r < g.height(); ++r) {
+      for (int c = 0; c < g.width(); ++c) {
+        if (g.at(c, r) == mapping::CellState::kOccupied) {
+          const Eigen::Vector2d w = g.cellCenter(c, r);
+          addColumn(w.x(), w.y());
+        }
+      }
+    }
+  }
+  tree.updateInnerOccupancy();
+  if (!tree.writeBinary(p.string())) throw std::runtime_error("cannot write " + p.string());
+}
+
+ReportData reportData(const Mission& mission, const FlightLog& log, const RunSummary& s) {
+  ReportData d;
+  d.title = "aerobat — " + s.mission + " (seed " + std::to_string(s.seed) + ", " + s.clock + ")";
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "outcome %s, flight %.2f s, goal distance %.2f m, min clearance %.2f m",
+                s.outcome.c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
+  d.notes.emplace_back(buf);
+  std::snprintf(buf, sizeof(buf), "sensor %s, map %s, estimator %s; plans %lld (feasible %lld), solve p50 %.1f ms",
+                mission.sensor.c_str(), mission.map.c_str(), mission.estimator.c_str(), s.solves, s.feasible,
+                s.solve_p50_ms);
+  d.notes.emplace_back(buf);
+  const auto& w = *mission.world;
+  d.true_walls.width = w.width();
+  d.true_walls.height = w.height();
+  d.true_walls.resolution = w.resolution();
+  d.true_walls.origin_x = w.origin().x();
+  d.true_walls.origin_y = w.origin().y();
+  d.true_walls.cells.resize(w.occupancy().size());
+  for (std::size_t i = 0; i < w.occupancy().size(); ++i) d.true_walls.cells[i] = w.occupancy()[i] ? 2 : 0;
+  for (const auto& t : log.truth) d.flown.emplace_back(t.x[0], t.x[1]);
+  if (mission.estimator != "truth") {
+    for (const auto& e : log.estimates) d.estimated.emplace_back(e.x[0], e.x[1]);
+    for (const auto& e : log.estimates) {
+      if (const TruthSample* t = truthAt(log.truth, e.header.t_sample_ns)) {
+        d.position_error.emplace_back(core::nsToSeconds(e.header.t_sample_ns),
+                                      (e.x.head<3>() - t->x.head<3>()).norm());
+      }
+    }
+  }
+  const std::size_t keep = 12;  // the last few plans' paths, so the picture stays legible
+  for (std::size_t i = 0; i < log.plans.size(); ++i) {
+    const auto& pr = *log.plans[i];
+    if (!pr.trajectory.empty()) {
+      std::vector<Eigen::Vector2d> pts;
+      for (const auto& x : pr.trajectory.x) pts.emplace_back(x[0], x[1]);
+      d.planned.push_back(std::move(pts));
+    }
+    if (i + keep >= log.plans.size()) {
+      std::vector<Eigen::Vector2d> rrt, sm;
+      for (const auto& p : pr.rrt_path) rrt.emplace_back(p.x(), p.y());
+      for (const auto& p : pr.smoothed_path) sm.emplace_back(p.x(), p.y());
+      d.rrt_paths.push_back(std::move(rrt));
+      d.smoothed_paths.push_back(std::move(sm));
+    }
+  }
+  d.start = mission.start.position_W.head<2>();
+  d.goal = mission.goal.position_W.head<2>();
+  d.goal_tolerance_m = mission.goal.tolerance_m;
+  if (s.outcome == "collided") d.collisions.emplace_back(s.collision_p_W.head<2>());
+  for (std::size_t i = 0; i < s.tasks.size(); ++i) {
+    const auto& t = s.tasks[i];
+    TaskTiming tt;
+    tt.name = t.name;
+    tt.deadline_us = t.deadline_ms * 1000.0;
+    tt.p50_us = t.exec_p50_us;
+    tt.p99_us = t.exec_p99_us;
+    tt.max_us = t.exec_max_us;
+    tt.cycles = t.cycles;
+    tt.misses = t.deadline_misses;
+    if (i < s.histograms.size()) tt.histogram = s.histograms[i];
+    d.tasks.push_back(std::move(tt));
+  }
+  return d;
+}
+
+}  // namespace
+
+void summariseLog(const FlightLog& log, RunSummary& s) {
+  double sq = 0.0;
+  std::size_t n = 0;
+  for (const auto& e : log.estimates) {
+    if (const TruthSample* t = truthAt(log.truth, e.header.t_sample_ns)) {
+      sq += (e.x.head<3>() - t->x.head<3>()).squaredNorm();
+      ++n;
+    }
+  }
+  s.position_rmse_m = n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
+  if (!log.estimates.empty() && !log.truth.empty()) {
+    const auto& e = log.estimates.back();
+    if (const TruthSample* t = truthAt(log.truth, e.header.t_sample_ns)) {
+      s.final_position_error_m = (e.x.head<3>() - t->x.head<3>()).norm();
+    }
+  }
+  std::vector<double> solve, cycle;
+  for (const auto& p : log.plans) {
+    ++s.solves;
+    if (p->feasible) ++s.feasible;
+    solve.push_back(p->solve_ms);
+    cycle.push_back(p->cycle_ms);
+  }
+  s.solve_p50_ms = percentile(solve, 0.5);
+  s.solve_p99_ms = percentile(solve, 0.99);
+  s.cycle_p99_ms = percentile(cycle, 0.99);
+  s.dropped_logs = log.dropped_logs;
+}
+
+std::string summaryJson(const RunSummary& s) {
+  JsonWriter w;
+  w.beginObject()
+      .field("mission", s.mission)
+      .field("seed", static_cast<unsigned long long>(s.seed))
+      .field("clock", s.clock)
+      .field("outcome", s.outcome)
+      .field("success", s.success)
+      .field("goal_distance_m", s.goal_distance_m)
+      .field("flight_time_s", s.flight_time_s)
+      .field("min_clearance_m", s.min_clearance_m);
+  w.key("estimation")
+      .beginObject()
+      .field("position_rmse_m", s.position_rmse_m)
+      .field("final_position_error_m", s.final_position_error_m)
+      .endObject();
+  w.key("planner")
+      .beginObject()
+      .field("solves", s.solves)
+      .field("feasible", s.feasible)
+      .field("solve_p50_ms", s.solve_p50_ms)
+      .field("solve_p99_ms", s.solve_p99_ms)
+      .field("cycle_p99_ms", s.cycle_p99_ms)
+      .endObject();
+  w.key("tasks").beginObject();
+  for (const auto& t : s.tasks) w.key(t.name).raw(middleware::toJson(t));
+  w.endObject();
+  w.field("dds", s.dds_active).field("dropped_log_records", static_cast<unsigned long long>(s.dropped_logs));
+  w.key("setup").beginArray();
+  for (const auto& line : s.setup_report) w.value(line);
+  w.endArray();
+  w.endObject();
+  return w.str() + "\n";
+}
+
+void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, const FlightLog& log,
+                     const RunSummary& summary) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  openOut(dir / "summary.json") << summaryJson(summary);
+  writeTrajectoryCsv(dir / "trajectory.csv", log);
+  writeTimingCsv(dir / "timing.csv", summary);
+  writeEventsJsonl(dir / "events.jsonl", log);
+  writeMapBt(dir / "map.bt", mission, log);
+  openOut(dir / "report.svg") << renderReportSvg(reportData(mission, log, summary));
+}
+
+void printSummaryTable(const RunSummary& s) {
+  std::printf("\n%s: %s after %.2f s (goal distance %.2f m, min clearance %.2f m)\n", s.mission.c_str(),
+              s.outcome.c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
+  if (s.solves > 0) {
+    std::printf("planner: %lld solves, %lld feasible, solve p50 %.2f ms p99 %.2f ms\n", s.solves, s.feasible,
+                s.solve_p50_ms, s.solve_p99_ms);
+  }
+  if (s.position_rmse_m > 0.0) {
+    std::printf("estimation: position RMSE %.3f m, final error %.3f m\n", s.position_rmse_m, s.final_position_error_m);
+  }
+  std::printf("%-11s %8s %9s %8s %7s %8s %10s %10s %10s %10s\n", "task", "rate_hz", "deadline", "cycles", "misses",
+              "overruns", "p50_us", "p99_us", "max_us", "jit99_us");
+  for (const auto& t : s.tasks) {
+    std::printf("%-11s %8.1f %7.1fms %8llu %7llu %8llu %10.1f %10.1f %10.1f %10.1f\n", t.name.c_str(), t.rate_hz,
+                t.deadline_ms, static_cast<unsigned long long>(t.cycles),
+                static_cast<unsigned long long>(t.deadline_misses), static_cast<unsigned long long>(t.overruns),
+                t.exec_p50_us, t.exec_p99_us, t.exec_max_us, t.jitter_p99_us);
+  }
+  if (s.dropped_logs > 0) {
+    std::printf("warning: %llu log records dropped (full queues)\n", static_cast<unsigned long long>(s.dropped_logs));
+  }
+}
+
+}  // namespace aerobat::apps

@@ -1,0 +1,72 @@
+#include "aerobat/apps/telemetry_task.hpp"
+
+namespace aerobat::apps {
+
+TelemetryTask::TelemetryTask(const Mission& mission, Channels& channels, const middleware::Executor& executor,
+                             middleware::DeadlineMonitor::EventQueue& monitor_events, bool quiet)
+    : middleware::Task(mission.task("telemetry")),
+      mission_(mission),
+      ch_(channels),
+      executor_(executor),
+      monitor_events_(monitor_events),
+      quiet_(quiet),
+      next_print_(std::chrono::steady_clock::now() + std::chrono::seconds(1)) {
+  const auto n = static_cast<std::size_t>(mission.time_limit_s * mission.task("sim").rateHz()) + 16;
+  log_.truth.reserve(n);
+  log_.estimates.reserve(n);
+  log_.commands.reserve(n);
+}
+
+namespace {
+template <typename Q, typename V>
+void drainInto(Q& q, V& out) {
+  while (auto* item = q.front()) {
+    out.push_back(std::move(*item));
+    q.pop();
+  }
+}
+}  // namespace
+
+void TelemetryTask::drainAll() {
+  drainInto(ch_.truth_log, log_.truth);
+  drainInto(ch_.estimate_log, log_.estimates);
+  drainInto(ch_.command_log, log_.commands);
+  drainInto(ch_.plan_log, log_.plans);
+  for (EventQueue* q : {&ch_.sim_events, &ch_.estimation_events, &ch_.mapping_events, &ch_.planning_events,
+                        &ch_.control_events}) {
+    drainInto(*q, log_.events);
+  }
+  drainInto(monitor_events_, log_.events);
+  MapPtr map;
+  if (ch_.map_to_telemetry.tryRead(map) && map) log_.map = std::move(map);
+}
+
+void TelemetryTask::printProgress() {
+  if (quiet_ || log_.truth.empty()) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_print_) return;
+  next_print_ += std::chrono::seconds(1);
+  if (next_print_ < now) next_print_ = now + std::chrono::seconds(1);
+  const TruthSample& t = log_.truth.back();
+  const Eigen::Vector3d p = t.x.segment<3>(core::sx::kPos);
+  std::uint64_t misses = 0;
+  for (const auto& s : executor_.snapshots()) misses += s.deadline_misses;
+  std::printf("t=%6.2f s  pos [%6.2f %6.2f %5.2f]  goal %6.2f m  speed %5.2f m/s  clearance %5.2f m  misses %llu\n",
+              core::nsToSeconds(t.header.t_sample_ns), p.x(), p.y(), p.z(), (p - mission_.goal.position_W).norm(),
+              t.x.segment<3>(core::sx::kVel).norm(), t.clearance_m, static_cast<unsigned long long>(misses));
+  std::fflush(stdout);
+}
+
+void TelemetryTask::step(core::TimeNs t_release_ns) {
+  (void)t_release_ns;
+  drainAll();
+  printProgress();
+}
+
+void TelemetryTask::finish() {
+  drainAll();  // everything the other tasks committed before they stopped
+  log_.dropped_logs = ch_.truth_log.rejectedPushes() + ch_.estimate_log.rejectedPushes() +
+                      ch_.command_log.rejectedPushes() + ch_.plan_log.rejectedPushes();
+}
+
+}  // namespace aerobat::apps
