@@ -3,6 +3,8 @@
 #include <string>
 
 #include "aerobat/core/config.hpp"
+#include "aerobat/planning/horizon_frontier_midpoint_selector.hpp"
+#include "aerobat/planning/horizon_frontier_prediction_selector.hpp"
 #include "aerobat/planning/horizon_time_selector.hpp"
 
 namespace aerobat::planning {
@@ -25,7 +27,18 @@ std::unique_ptr<HorizonSelector> makeHorizonSelector(const HorizonOptions& optio
     case HorizonMethod::kFrontierPrediction: break;
   }
   throw core::ConfigError(std::string("planner.horizon: '") + horizonMethodName(options.method) +
-                          "' is not implemented yet (allowed now: time)");
+                          "' needs the frontier options (makeHorizonSelector(options, frontier_options))");
+}
+
+std::unique_ptr<HorizonSelector> makeHorizonSelector(const HorizonOptions& options,
+                                                     const FrontierHorizonOptions& frontier) {
+  switch (options.method) {
+    case HorizonMethod::kTime: return std::make_unique<TimeHorizonSelector>();
+    case HorizonMethod::kFrontierMidpoint: return std::make_unique<FrontierMidpointSelector>(frontier);
+    case HorizonMethod::kFrontierPrediction: return std::make_unique<FrontierPredictionSelector>(frontier);
+  }
+  throw core::ConfigError(std::string("planner.horizon: unknown method ") +
+                          std::to_string(static_cast<int>(options.method)));
 }
 
 HorizonPoint TimeHorizonSelector::select(const TimedPath& path, const HorizonContext& context) {

@@ -11,7 +11,10 @@
 #include <Eigen/Core>
 
 #include "aerobat/core/time.hpp"
+#include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/mapping/occupancy_grid.hpp"
+#include "aerobat/planning/horizon_frontier_options.hpp"
 #include "aerobat/planning/path_timed.hpp"
 #include "aerobat/planning/planning_options.hpp"
 
@@ -36,11 +39,15 @@ struct HorizonPoint {
   HorizonRule rule = HorizonRule::kTimeHorizon;
 };
 
-/// Everything a selector may look at besides the path. Frontier selectors (later issue) will
-/// add the current frontier groups here, e.g. `std::shared_ptr<const mapping::FrontierSet>
-/// frontiers` holding each group's cells and mean cell (thesis §6.3), computed on `map`.
+/// Everything a selector may look at besides the path.
 struct HorizonContext {
   std::shared_ptr<const mapping::MapSnapshot> map;   ///< map the path was planned on (may be null)
+  /// The current observed map, when the path was planned on another one (frontier_prediction:
+  /// `map` is the predicted map). Null: `map`'s grid is the current map. Must outlive select().
+  const mapping::OccupancyGrid2D* current_grid = nullptr;
+  /// Frontier groups of the current map (thesis §6.3: cells, mean cell), e.g. found once per
+  /// cycle by mapping::FrontierSearch. Null: the frontier selectors search themselves.
+  std::shared_ptr<const mapping::FrontierSet> frontiers;
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  ///< mission goal, m
   double goal_tolerance_m = 0.5;                     ///< the end of the path counts as the goal within this
   double time_horizon_s = 1.0;                       ///< T_H
@@ -56,9 +63,12 @@ class HorizonSelector {
   [[nodiscard]] virtual HorizonMethod method() const noexcept = 0;
 };
 
-/// The selector for `options.method`. Throws core::ConfigError for a method that is not
-/// implemented yet (frontier_midpoint, frontier_prediction: the frontier issue), so a mission
-/// asking for one fails before the run starts.
+/// The selector for `options.method` when it needs no more than HorizonOptions (time).
+/// Throws core::ConfigError for the frontier methods, which need their own options: use the
+/// overload below.
 std::unique_ptr<HorizonSelector> makeHorizonSelector(const HorizonOptions& options);
+/// The selector for any method (thesis §4.3, §6.4.1, §6.4.3).
+std::unique_ptr<HorizonSelector> makeHorizonSelector(const HorizonOptions& options,
+                                                     const FrontierHorizonOptions& frontier);
 
 }  // namespace aerobat::planning

@@ -1,0 +1,25 @@
+#pragma once
+/// \file horizon_frontier_options.hpp
+/// Options of the frontier horizon selectors (thesis §6.4.1, §6.4.3). Kept apart from
+/// horizon_selector.hpp so that the factory there can take them without a cycle.
+
+#include "aerobat/mapping/frontier_search.hpp"
+
+namespace aerobat::planning {
+
+struct FrontierHorizonOptions {
+  /// Frontier search the selectors run themselves when the context carries no frontiers
+  /// (min_cells: mapping.frontier_min_cells).
+  mapping::FrontierSearchOptions search;
+  /// Crossings within this arc length of the path's start are ignored: they are the
+  /// vehicle's own cells, on the frontier whenever the sensor has only just seen them
+  /// (start-up), and a horizon point there would leave the transcription nowhere to go.
+  double min_crossing_arc_m = 0.3;
+  /// A path that steps from known space straight into unknown space (between two samples it
+  /// skipped the band of frontier cells, or a dropped group) crosses the frontier group that
+  /// has a cell within this distance of the entry; with none, it is a sensing gap and the
+  /// walk goes on (thesis §6.3: small groups are gaps, not frontiers).
+  double unknown_group_radius_m = 0.3;
+};
+
+}  // namespace aerobat::planning

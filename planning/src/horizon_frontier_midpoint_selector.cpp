@@ -1,0 +1,29 @@
+#include "aerobat/planning/horizon_frontier_midpoint_selector.hpp"
+
+#include "aerobat/planning/horizon_frontier_crossing.hpp"
+
+namespace aerobat::planning {
+
+FrontierMidpointSelector::FrontierMidpointSelector(const FrontierHorizonOptions& options)
+    : options_(options), search_(options.search) {}
+
+HorizonPoint FrontierMidpointSelector::select(const TimedPath& path, const HorizonContext& context) {
+  const mapping::OccupancyGrid2D* grid = currentGrid(context);
+  if (grid == nullptr || grid->empty() || path.empty()) return time_.select(path, context);
+  const mapping::FrontierSet& frontiers = frontiersFor(context, *grid, search_, own_);
+  const std::optional<FrontierCrossing> x = findFrontierCrossing(path, *grid, frontiers, options_);
+  if (!x) return time_.select(path, context);  // Algorithm 3: no intersection → time horizon
+
+  const mapping::FrontierGroup& g = frontiers.groups[static_cast<std::size_t>(x->group)];
+  Eigen::Vector2d target = g.mean_W;
+  if (grid->at(grid->worldToCell(target)) != mapping::CellState::kFree) target = grid->cellCenter(g.nearest_to_mean);
+  HorizonPoint hp;
+  hp.t_s = x->t_s;
+  hp.s_m = x->s_m;
+  hp.p_W = Eigen::Vector3d(target.x(), target.y(), path.positionAt(x->t_s).z());
+  hp.v_W = path.velocityAt(x->t_s);
+  hp.rule = HorizonRule::kFrontierMidpoint;
+  return hp;
+}
+
+}  // namespace aerobat::planning

@@ -1,0 +1,26 @@
+#include "aerobat/planning/horizon_frontier_prediction_selector.hpp"
+
+#include "aerobat/planning/horizon_frontier_crossing.hpp"
+
+namespace aerobat::planning {
+
+FrontierPredictionSelector::FrontierPredictionSelector(const FrontierHorizonOptions& options)
+    : options_(options), search_(options.search) {}
+
+HorizonPoint FrontierPredictionSelector::select(const TimedPath& path, const HorizonContext& context) {
+  const mapping::OccupancyGrid2D* grid = currentGrid(context);
+  if (grid == nullptr || grid->empty() || path.empty()) return time_.select(path, context);
+  const mapping::FrontierSet& frontiers = frontiersFor(context, *grid, search_, own_);
+  const std::optional<FrontierCrossing> x = findFrontierCrossing(path, *grid, frontiers, options_);
+  if (!x) return time_.select(path, context);
+
+  HorizonPoint hp;
+  hp.t_s = x->t_s;
+  hp.s_m = x->s_m;
+  hp.p_W = path.positionAt(x->t_s);  // the intersection of the predicted-map path and the frontier
+  hp.v_W = path.velocityAt(x->t_s);
+  hp.rule = HorizonRule::kFrontierIntersection;
+  return hp;
+}
+
+}  // namespace aerobat::planning
