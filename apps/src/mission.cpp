@@ -26,19 +26,6 @@ middleware::TaskConfig defaultTaskConfig(const std::string& name) {
 
 namespace {
 
-template <int N>
-Eigen::Matrix<double, N, 1> readDiag(const ConfigNode& node, const std::string& key,
-                                     const Eigen::Matrix<double, N, 1>& fallback) {
-  std::vector<double> def(fallback.data(), fallback.data() + N);
-  const auto v = node.getNumbers(key, def, N);
-  Eigen::Matrix<double, N, 1> out;
-  for (int i = 0; i < N; ++i) {
-    if (!(v[i] >= 0.0)) node.fail(key, "weights must be >= 0");
-    out[i] = v[i];
-  }
-  return out;
-}
-
 void readTasks(const ConfigNode& root, Mission& m) {
   const ConfigNode tasks = root.child("tasks");
   for (const auto& name : kTaskNames) {
@@ -100,14 +87,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.imu = sim::ImuOptions::fromConfig(sensors.child("imu"));
   m.lidar = sim::LidarOptions::fromConfig(sensors.child("lidar"));
   m.camera = sim::CameraOptions::fromConfig(sensors.child("camera"));
-  m.planner = planning::PlanningOptions::fromConfig(root.child("planner"));
-  const ConfigNode control = root.child("control");
-  m.control.Q = readDiag<16>(control, "Q", m.control.Q);
-  m.control.R = readDiag<4>(control, "R", m.control.R);
-  m.control.Qf = readDiag<16>(control, "Qf", m.control.Qf);
-  for (int i = 0; i < 4; ++i) {
-    if (!(m.control.R[i] > 0.0)) control.fail("R", "weights must be > 0 (R is inverted)");
-  }
+  m.nmpc = planning::NmpcOptions::fromConfig(root.child("planner"), root.child("control"));
   const ConfigNode dds = root.child("dds");
   m.dds.enabled = dds.get<bool>("enabled", true);
   m.dds.domain = static_cast<int>(dds.getInt("domain", 0, 0, 232));
@@ -128,10 +108,16 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
     }
   }
   checkRates(root, m);
+  m.nmpc.goal_tolerance_m = m.goal.tolerance_m;
+  m.nmpc.control_period_s = 1.0 / m.task("control").rateHz();
+  // The plan becomes visible at the planning deadline (lockstep) or earlier (real time): start
+  // it where the vehicle will be then, unless the mission says otherwise.
+  if (!root.child("planner").has("latency_s")) m.nmpc.latency_s = m.task("planning").deadlineMs() / 1000.0;
   root.rejectUnknownKeys();
 
   // Resolve the files the mission names; their own errors name their own files.
   m.world = std::make_shared<const sim::World>(sim::World::loadFile(m.world_path));
+  if (!root.child("planner").has("ceiling_m")) m.nmpc.transcription.ceiling_m = m.world->wallHeight();
   m.airframe = sim::loadAirframe(m.airframe_path);
   m.trim = sim::trimLevelFlight(m.airframe, m.start.speed_mps);
   if (!m.trim.success) {

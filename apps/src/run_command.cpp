@@ -8,6 +8,7 @@
 #include "aerobat/apps/control_task.hpp"
 #include "aerobat/apps/estimation_task.hpp"
 #include "aerobat/apps/mapping_task.hpp"
+#include "aerobat/apps/planning_task.hpp"
 #include "aerobat/apps/sim_task.hpp"
 #include "aerobat/apps/telemetry_task.hpp"
 #include "aerobat/middleware/deadline_monitor.hpp"
@@ -63,12 +64,22 @@ TimingHistogram histogramOf(const middleware::LatencyHistogram& h) {
 
 }  // namespace
 
-RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* log_out) {
+RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog* log_out) {
+  Mission lockstep_copy;
+  if (args.clock == "lockstep") {
+    // Virtual time: wall-clock caps would make results depend on the machine's load. Iteration
+    // caps alone end the solves, so one seed gives bit-identical runs.
+    lockstep_copy = mission_in;
+    lockstep_copy.nmpc.geometry.rrt.time_cap_ms = 0.0;
+    lockstep_copy.nmpc.transcription.max_solve_ms = 0.0;
+  }
+  const Mission& mission = args.clock == "lockstep" ? lockstep_copy : mission_in;
   auto executor = middleware::makeExecutor(args.clock);
   auto channels = std::make_unique<Channels>();
   SimTask sim(mission, *channels, [&executor] { executor->requestStop(); });
   EstimationTask estimation(mission, *channels);
   MappingTask mapping(mission, *channels);
+  PlanningTask planning(mission, *channels);
   ControlTask control(mission, *channels);
   middleware::DeadlineMonitor monitor(*executor, mission.task("monitor"));
   TelemetryTask telemetry(mission, *channels, *executor, monitor.events(), args.quiet);
@@ -76,6 +87,7 @@ RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* lo
   executor->add(sim);
   executor->add(estimation);
   executor->add(mapping);
+  executor->add(planning);
   executor->add(control);
   executor->add(monitor);
   executor->add(telemetry);

@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 
 #include "aerobat/middleware/task_config.hpp"
-#include "aerobat/planning/planning_options.hpp"
+#include "aerobat/planning/nmpc_planner.hpp"
 #include "aerobat/sim/airframe.hpp"
 #include "aerobat/sim/sensor_options.hpp"
 #include "aerobat/sim/trim.hpp"
@@ -44,13 +44,6 @@ struct PerturbationOptions {
   double orientation_rad = 0.1;
 };
 
-/// TVLQR weights (thesis §5.2.2 defaults).
-struct ControlOptions {
-  Eigen::Matrix<double, 16, 1> Q = Eigen::Matrix<double, 16, 1>::Constant(10.0);
-  Eigen::Matrix<double, 4, 1> R = Eigen::Matrix<double, 4, 1>::Constant(1.0);
-  Eigen::Matrix<double, 16, 1> Qf = Eigen::Matrix<double, 16, 1>::Constant(1.0);
-};
-
 struct DdsOptions {
   bool enabled = true;
   int domain = 0;
@@ -75,8 +68,8 @@ struct Mission {
   sim::ImuOptions imu;
   sim::LidarOptions lidar;
   sim::CameraOptions camera;
-  planning::PlanningOptions planner;
-  ControlOptions control;
+  /// planner: and control: blocks (RRT, smoothing, horizon, transcription, TVLQR weights).
+  planning::NmpcOptions nmpc;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
 

@@ -1,0 +1,114 @@
+#pragma once
+/// \file direct_transcription.hpp
+/// Hermite–Simpson direct transcription of the thesis' feasibility problem (§4.3, eq. 4.1–4.2)
+/// solved with Ceres:
+///   find x_k, u_k (k = 0..N), h  s.t.  HS defects d_k = 0,  x_N ∈ x_f ± δ_f,  x_0 ∈ x_i ± δ_i,
+///   state and input bounds,  d(p) ≥ r at knots and collocation points,  floor + r ≤ z ≤
+///   ceiling − r,  h ∈ [h_min, h_max].
+///
+/// How the NLP is posed for a least-squares solver (Ceres has parameter bounds only):
+/// - Residuals of an augmented Lagrangian, all scaled (defects and state bounds by
+///   TranscriptionOptions::defect_scale, inputs by 1 rad/s and 0.1 throttle, positions by
+///   obstacle_scale_m): HS defects as equalities; as inequalities g ≥ 0 the obstacle, floor and
+///   ceiling constraints at collocation points and knots 1..N, and the "soft" bounds — state
+///   bounds (deflection limits, thrust range, |pitch| ≤ π/2 − margin, v_B and ω_B ranges, knot
+///   z within floor/ceiling), input bounds (surface rates, throttle), the final box
+///   (x_f ± δ_f ∩ state bounds) and non-zero-width parts of the initial box. Each round
+///   minimises Σ μ/2 |c + λ/μ|² + Σ μ/2 max(0, λ/μ − g)² with Levenberg–Marquardt (zero cost:
+///   the thesis' feasibility problem). A round that stalls infeasible updates λ ← λ + μ c,
+///   λ ← max(0, λ − μ g) and grows μ when the violation fell by less than 4×; a round that was
+///   only cut short by its iteration cap continues unchanged.
+/// - Bounds as residuals, not parameter bounds: LM projects a step that crosses a parameter
+///   bound without its model knowing, which stalled convergence whenever a bound was active
+///   (measured: linear convergence at ~0.3 per iteration). Parameter bounds remain, widened
+///   (by a quarter of each range, at least 0.1), as a backstop that keeps iterates physical;
+///   h keeps its exact bounds [h_min, h_max]. Components of x_0 with a zero-width initial box
+///   (the default) are held fixed at x_i (ceres::SubsetManifold).
+/// - Acceptance: only when the largest scaled defect and the largest scaled bound violation
+///   are ≤ defect_tolerance and the largest obstacle / floor / ceiling violation is
+///   ≤ obstacle_tolerance_m (m) — checked after every LM iteration, which ends the solve as
+///   soon as they hold. Soft bounds may thus be exceeded by up to the tolerance (e.g.
+///   1e-4 rad of deflection, 1e-4 of throttle); the controller clamps inputs anyway.
+/// - Jacobians are exact: one autodiff pass per knot and collocation point per evaluation,
+///   shared by all residuals through a Ceres EvaluationCallback, chained analytically.
+/// - Knot 0 is exempt from the wall constraint (its position is fixed by the start).
+/// - Linear solver: SPARSE_NORMAL_CHOLESKY (SuiteSparse), measured against Eigen's sparse
+///   Cholesky and DENSE_NORMAL_CHOLESKY / DENSE_QR in tests/bench/bench_nmpc.cpp.
+///
+/// Determinism: single-threaded Ceres with iteration caps only (max_solve_ms = 0) gives the
+/// same result for the same inputs, bit for bit. With max_solve_ms > 0 the wall clock can end
+/// a solve early (statistics say so).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "aerobat/core/time.hpp"
+#include "aerobat/core/trajectory.hpp"
+#include "aerobat/core/vehicle_state.hpp"
+#include "aerobat/mapping/distance_field.hpp"
+#include "aerobat/planning/transcription_options.hpp"
+#include "aerobat/sim/fixed_wing_dynamics.hpp"
+
+namespace aerobat::planning {
+
+/// One transcription problem.
+struct TranscriptionProblem {
+  core::TimeNs t_start_ns = 0;                            ///< time of x_0 (the predicted start)
+  core::StateVector x_initial = core::StateVector::Zero();  ///< x_i, centre of the initial box
+  core::StateVector x_final = core::StateVector::Zero();    ///< x_f, centre of the final box
+  core::InputVector u_guess = core::InputVector::Zero();    ///< cold-start input (e.g. the trim input)
+  /// Optional cold-start positions, equally spaced in time over guide_duration_s (e.g. the
+  /// smoothed RRT path sampled up to the horizon point); any count ≥ 2, resampled to N + 1.
+  std::vector<Eigen::Vector3d> guide_p_W;
+  double guide_duration_s = 0.0;  ///< cold-start duration N h; 0 = |p_f − p_i| / |v_i|
+  const mapping::DistanceField2D* field = nullptr;  ///< d(p) of the walls; null = open space
+};
+
+struct TranscriptionStats {
+  int al_rounds = 0;          ///< augmented-Lagrangian rounds run
+  int iterations = 0;         ///< LM iterations summed over the rounds
+  double solve_ms = 0.0;      ///< wall time of solve() (statistics only)
+  double max_defect = 0.0;    ///< largest scaled HS defect of the result
+  double max_violation_m = 0.0;  ///< largest obstacle / floor / ceiling violation of the result
+  double max_bound = 0.0;        ///< largest bound / box violation, scaled like the defects
+  double h_s = 0.0;           ///< knot spacing of the result
+  bool warm_started = false;  ///< seeded from a previous solution
+  bool hit_time_cap = false;  ///< max_solve_ms ended the solve
+  std::string message;        ///< why it is infeasible (empty when feasible)
+};
+
+struct TranscriptionResult {
+  bool feasible = false;        ///< defects and violation within tolerance (= trajectory.feasible)
+  core::Trajectory trajectory;  ///< the last iterate (x, u, xdot = f(x_k, u_k), h, t_start)
+  TranscriptionStats stats;
+};
+
+/// Plain algorithm class: one instance per planning task (it owns the Ceres problem and
+/// scratch memory, sized by options.knots), called from that task's thread only.
+class DirectTranscription {
+ public:
+  DirectTranscription(const sim::FixedWingDynamics& dynamics, const TranscriptionOptions& options);
+  ~DirectTranscription();
+  DirectTranscription(const DirectTranscription&) = delete;
+  DirectTranscription& operator=(const DirectTranscription&) = delete;
+
+  /// Solve `problem`. With `warm_start` (non-empty, and options.warm_start) the seed is that
+  /// trajectory resampled on the new knot grid t_start + k h_prev (extrapolated by integrating
+  /// its last input past its end), its initial-state gap to x_i blended out linearly;
+  /// otherwise the seed interpolates x_i → x_f along the guide.
+  [[nodiscard]] TranscriptionResult solve(const TranscriptionProblem& problem,
+                                          const core::Trajectory* warm_start = nullptr);
+
+  /// The r of d(p) ≥ r in use (options or the airframe's collision radius).
+  [[nodiscard]] double obstacleRadius() const noexcept;
+  [[nodiscard]] const TranscriptionOptions& options() const noexcept;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aerobat::planning

@@ -1,0 +1,180 @@
+#pragma once
+/// \file nmpc_planner.hpp
+/// One planning cycle of the thesis' direct NMPC (ch. 4), as a plain class with time passed in:
+///   1. start state: the estimate simulated forward by the planning latency under the command
+///      being applied (§4.1; start_state.hpp);
+///   2. RRT from the start position to the goal on the map (§4.1; RrtPlanner);
+///   3. G2CBS smoothing and time parametrisation (§4.2; G2cbsSmoother, TimedPath);
+///   4. horizon point on the timed path (§4.3, §6.4; the HorizonSelector of planner.horizon);
+///   5. direct transcription from the start state to the horizon state (§4.3, eq. 4.1–4.2);
+///   6. TVLQR gains along the result (§4.4, eq. 4.3–4.4).
+/// An infeasible cycle returns feasible = false and no policy: the caller keeps flying the
+/// previous policy and raises an event (DESIGN.md §7).
+///
+/// The horizon state x_f (centre of the final box): position = horizon point (moved out along
+/// the distance-field gradient when it sits closer than r to a wall — the smoothed path cuts
+/// corners — so the box is reachable); yaw = heading of the horizon velocity; roll 0; pitch,
+/// v_B, deflections and thrust from level trim at the horizon speed (clamped to the airframe's
+/// speed range; trims are tabulated at construction); ω = 0. The thesis' δ_f then frees the
+/// pitch (±1 rad), v_B (±3, ±3, ±0.5 m/s) and actuators (±100).
+///
+/// Start time: t_now + latency_s; when warm starting, moved forward (by less than one knot
+/// spacing h) onto the previous trajectory's knot grid, so the warm start shifts its knots
+/// exactly instead of resampling them (resampling a zero-cost solution, whose inputs are free
+/// to be rough, between knots breaks the collocation of the actuator states). The start state
+/// is predicted over that longer interval; the controller keeps tracking the previous plan
+/// until the new one starts.
+///
+/// RRT fast path (reuse_rrt_path): when the previous cycle's RRT reached the same goal and its
+/// remaining waypoints — from the first one not yet passed, joined to the new start — still
+/// pass the RRT's validity test on the current map (sampled at half the edge-checking step),
+/// that path is reused and no RRT is grown (PlanResult::rrt_reused; the thesis regrows the
+/// RRT every cycle: set reuse_rrt_path false for that). A start closer to a wall than the RRT
+/// clearance is moved out along the gradient for the RRT (the real start is kept as the
+/// path's first point), so a vehicle that drifted near a wall still gets a plan.
+///
+/// Determinism: the RRT draws from its own stream of the run seed; with rrt_time_cap_ms = 0
+/// and max_solve_ms = 0 the same sequence of requests to planners built with the same seed
+/// gives bit-identical results (the per-phase timings aside).
+/// Thread safety: one instance per planning task, called from that task's thread only.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "aerobat/control/tvlqr.hpp"
+#include "aerobat/control/tvlqr_policy.hpp"
+#include "aerobat/core/config.hpp"
+#include "aerobat/core/time.hpp"
+#include "aerobat/core/trajectory.hpp"
+#include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/planning/direct_transcription.hpp"
+#include "aerobat/planning/g2cbs_smoother.hpp"
+#include "aerobat/planning/horizon_frontier_options.hpp"
+#include "aerobat/planning/horizon_selector.hpp"
+#include "aerobat/planning/path_timed.hpp"
+#include "aerobat/planning/planning_options.hpp"
+#include "aerobat/planning/rrt_planner.hpp"
+#include "aerobat/planning/start_state.hpp"
+#include "aerobat/planning/transcription_options.hpp"
+#include "aerobat/sim/airframe.hpp"
+#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/sim/trim.hpp"
+
+namespace aerobat::planning {
+
+struct NmpcOptions {
+  PlanningOptions geometry;            ///< RRT, smoothing, speed map, horizon (planner: keys)
+  TranscriptionOptions transcription;  ///< direct transcription (planner: keys)
+  control::TvlqrOptions tvlqr;         ///< gains (control: keys)
+  FrontierHorizonOptions frontier;     ///< frontier horizon selectors (set by the caller; not read here)
+  double latency_s = 0.02;        ///< planner.latency_s: start-state prediction (thesis §4.1: 0.02 s)
+  bool reuse_rrt_path = true;     ///< planner.reuse_rrt_path: the RRT fast path above
+  bool altitude_band = false;     ///< planner.altitude_band: keep the trajectory in [z_min_m, z_max_m] too
+  double goal_tolerance_m = 0.5;  ///< the path's end counts as the goal within this (mission goal)
+  double control_period_s = 0.01;  ///< control task period (its rate), for the start prediction
+
+  /// `latency_s`, `reuse_rrt_path`, `altitude_band` plus PlanningOptions and
+  /// TranscriptionOptions from the mission's `planner:` node, TvlqrOptions from `control:`.
+  /// goal_tolerance_m and control_period_s are the mission's / task's: set them after.
+  static NmpcOptions fromConfig(const core::ConfigNode& planner, const core::ConfigNode& control);
+  [[nodiscard]] std::string describe() const;
+};
+
+/// Wall time of each phase of one cycle, ms (statistics only; nothing branches on them).
+struct PlanTimings {
+  double predict_ms = 0.0;
+  double rrt_ms = 0.0;
+  double smoothing_ms = 0.0;  ///< G2CBS + time parametrisation + horizon selection
+  double transcription_ms = 0.0;
+  double tvlqr_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+struct PlanResult {
+  bool feasible = false;         ///< trajectory feasible and policy valid
+  std::uint64_t seq = 0;         ///< cycle counter of this planner (also policy.seq)
+  core::TimeNs t_plan_ns = 0;    ///< cycle time t_now
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+  core::StateVector start_state = core::StateVector::Zero();  ///< predicted x at trajectory start
+  core::Trajectory trajectory;   ///< transcription result (its best iterate when infeasible)
+  control::TvlqrPolicy policy;   ///< valid() only when feasible
+  std::vector<Eigen::Vector3d> rrt_path;         ///< RRT waypoints (start first)
+  RrtStatus rrt_status = RrtStatus::kFailed;
+  bool rrt_reused = false;                       ///< fast path: previous cycle's path reused
+  std::vector<Eigen::Vector3d> smoothed_samples;  ///< smoothed path, every ~0.2 m
+  HorizonPoint horizon;
+  core::StateVector x_final = core::StateVector::Zero();  ///< centre of the final box
+  /// The transcription problem as posed, for replay and tools; `field` is null (point it at
+  /// the map's distance field to solve it again).
+  TranscriptionProblem problem;
+  TranscriptionStats transcription;
+  control::TvlqrStats tvlqr;
+  PlanTimings timings;
+  std::string failure;  ///< why the cycle is infeasible (empty when feasible)
+};
+
+/// One planning cycle's inputs.
+struct PlanRequest {
+  core::TimeNs t_now_ns = 0;
+  core::StateVector x_now = core::StateVector::Zero();  ///< state estimate at t_now
+  /// What the controller applies until the new plan takes over (its control_period_s is
+  /// replaced by NmpcOptions::control_period_s).
+  CommandModel command;
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+  std::shared_ptr<const mapping::MapSnapshot> map;
+  const PlanResult* previous = nullptr;  ///< last cycle's result: warm start, RRT fast path
+  /// For the frontier horizon selectors (see HorizonContext): the current observed grid when
+  /// `map` is a predicted one, and this cycle's frontier groups (null: they search).
+  const mapping::OccupancyGrid2D* current_grid = nullptr;
+  std::shared_ptr<const mapping::FrontierSet> frontiers;
+};
+
+class NmpcPlanner {
+ public:
+  /// Tabulates level trims over the airframe's speed range (a few Ceres solves). `seed` is the
+  /// run seed (the RRT draws its own stream from it). Throws core::ConfigError for bad options.
+  NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions& options, std::uint64_t seed);
+  ~NmpcPlanner();
+  NmpcPlanner(const NmpcPlanner&) = delete;
+  NmpcPlanner& operator=(const NmpcPlanner&) = delete;
+
+  /// Run one cycle.
+  [[nodiscard]] PlanResult plan(const PlanRequest& request);
+
+  [[nodiscard]] const NmpcOptions& options() const noexcept { return options_; }
+  [[nodiscard]] const sim::FixedWingDynamics& dynamics() const noexcept { return dynamics_; }
+  /// The horizon state for a horizon point (public for tests and tools).
+  [[nodiscard]] core::StateVector horizonState(const HorizonPoint& horizon, const core::StateVector& start,
+                                               const mapping::DistanceField2D* field) const;
+
+ private:
+  /// Level trim at `speed_mps`, interpolated in the table (clamped to its range).
+  [[nodiscard]] sim::TrimResult trimAt(double speed_mps) const;
+  /// Step 2: res.rrt_path (reused or grown) and res.rrt_status; the failure, or empty.
+  [[nodiscard]] std::string findPath(const PlanRequest& request, PlanResult& res);
+  /// Steps 3–4: the timed smoothed path; fills res.smoothed_samples, horizon and x_final.
+  [[nodiscard]] TimedPath smoothAndSelect(const PlanRequest& request, PlanResult& res);
+  /// The reusable part of the previous path joined to `start`, or empty.
+  [[nodiscard]] std::vector<Eigen::Vector3d> reusablePath(const PlanRequest& request,
+                                                          const Eigen::Vector3d& start) const;
+  /// t_now + latency, moved forward to the previous trajectory's next knot when warm starting.
+  [[nodiscard]] core::TimeNs startTime(core::TimeNs t_now_ns, const core::Trajectory* previous) const;
+  [[nodiscard]] bool segmentValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const mapping::DistanceField2D& field) const;
+
+  NmpcOptions options_;
+  sim::FixedWingDynamics dynamics_;
+  RrtPlanner rrt_;
+  G2cbsSmoother smoother_;
+  std::unique_ptr<HorizonSelector> horizon_;
+  DirectTranscription transcription_;
+  control::TvlqrSolver tvlqr_;
+  std::vector<sim::TrimResult> trims_;  ///< ascending speed
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace aerobat::planning

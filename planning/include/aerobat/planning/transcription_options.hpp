@@ -1,0 +1,90 @@
+#pragma once
+/// \file transcription_options.hpp
+/// Options of the Hermite–Simpson direct transcription (thesis §4.3, eq. 4.1–4.2; §5.2.2):
+/// grid, boxes, tolerances and the solver's iteration caps. Defaults are the thesis' / FR23's
+/// figures where they give one (N = 10, h ∈ [0.001, 0.2] s, δ_f of §5.2.2); the rest are
+/// marked "plausible" or "measured" below.
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "aerobat/core/config.hpp"
+#include "aerobat/core/vehicle_state.hpp"
+
+namespace aerobat::planning {
+
+using StateBox = Eigen::Matrix<double, core::kStateDim, 1>;
+
+/// Linear solver of the Levenberg–Marquardt steps (measured in tests/bench/bench_nmpc.cpp).
+enum class TranscriptionLinearSolver : std::uint8_t {
+  kSparseNormalCholesky,       ///< SuiteSparse CHOLMOD
+  kSparseNormalCholeskyEigen,  ///< Eigen's SimplicialLDLT
+  kDenseNormalCholesky,
+  kDenseQr,
+};
+
+const char* linearSolverName(TranscriptionLinearSolver s) noexcept;
+
+/// Thesis §5.2.2: δ_f = [0.1, 0.1, 0.1, 0.1, 1, 0.1, 100, 100, 100, 100, 3, 3, 0.5, 0.5, 0.5, 0.5].
+inline StateBox thesisFinalBox() {
+  StateBox b;
+  b << 0.1, 0.1, 0.1, 0.1, 1.0, 0.1, 100, 100, 100, 100, 3, 3, 0.5, 0.5, 0.5, 0.5;
+  return b;
+}
+
+struct TranscriptionOptions {
+  int knots = 10;          ///< N: intervals (knots x_0 … x_N), thesis §5.2.2
+  double h_min_s = 0.001;  ///< knot spacing bounds (FR23)
+  double h_max_s = 0.2;
+  StateBox final_box = thesisFinalBox();               ///< δ_f around x_f
+  /// δ_i around x_i. Default 0: x_0 = x_i exactly (components of zero width are held fixed,
+  /// not bounded — see DirectTranscription); the thesis gives no figure, and TVLQR absorbs
+  /// the gap between the predicted start and the state the vehicle really reaches.
+  StateBox initial_box = StateBox::Zero();
+  /// r of d(p) ≥ r: FR23's constraint radius (= the RRT radius). 0 = the airframe's collision
+  /// radius (0.31 m for the Edge 540), which left 4 mm of margin in closed-loop L-corridor
+  /// flights; 0.55 m kept ≥ 0.55 m with no more infeasible cycles.
+  double obstacle_radius_m = 0.55;
+  double floor_m = 0.0;              ///< z ≥ floor + r
+  double ceiling_m = 3.0;            ///< z ≤ ceiling − r (the shipped worlds' wall_height)
+  double defect_tolerance = 1e-3;    ///< max |defect_i| / defect_scale_i for feasible
+  double obstacle_tolerance_m = 0.01;  ///< max obstacle / floor / ceiling violation for feasible
+  int max_iterations = 15;  ///< Ceres (LM) iterations per augmented-Lagrangian round (measured)
+  int al_rounds = 4;        ///< augmented-Lagrangian rounds
+  double max_solve_ms = 0.0;  ///< wall-clock cap on one solve; 0 = none (bit-identical lockstep runs)
+  bool warm_start = true;     ///< seed from the previous solution shifted in time
+
+  // Code defaults, not in the YAML (documented for tests and benchmarks):
+  /// Defect scaling: a unit scaled defect is 0.1 m, 0.1 rad, 0.1 rad, 0.2 N, 1 m/s, 1 rad/s.
+  StateBox defect_scale = (StateBox() << 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.2, 1, 1, 1, 1, 1, 1).finished();
+  double obstacle_scale_m = 0.1;   ///< obstacle residuals in units of 0.1 m (like positions)
+  double pitch_margin_rad = 0.1;   ///< |pitch| ≤ π/2 − margin (Euler singularity)
+  double omega_max_rad_s = 10.0;   ///< |ω_B,i| bound (plausible for a 0.12 kg aerobat)
+  double vx_min_factor = 0.5;      ///< v_B,x ≥ factor × airframe speed_min (post-stall margin)
+  /// Rounding ε of the inequality residuals (scaled units); 0 = exact hinge. Measured on 120
+  /// closed-loop L-corridor cycles: ε ∈ {0.003, 0.01, 0.03} gave no fewer iterations and more
+  /// infeasible cycles than 0.
+  double hinge_smoothing = 0.0;
+  double mu_initial = 1.0;         ///< augmented-Lagrangian penalty
+  double mu_growth = 10.0;         ///< μ ← growth μ when the violation fell by less than 4×
+  double mu_max = 1e6;
+  TranscriptionLinearSolver linear_solver = TranscriptionLinearSolver::kSparseNormalCholesky;
+
+  /// Read this struct's keys from the mission's `planner:` node, validating each with a
+  /// ConfigError naming file and key: knots, h_min_s, h_max_s, final_box (16 numbers),
+  /// initial_box (16), obstacle_radius_m, floor_m, ceiling_m, defect_tolerance,
+  /// obstacle_tolerance_m, max_iterations, al_rounds, max_solve_ms, warm_start.
+  /// Other planner keys are left to their readers (PlanningOptions, NmpcOptions).
+  static TranscriptionOptions fromConfig(const core::ConfigNode& planner);
+
+  /// Check the invariants fromConfig establishes (for options built in code); throws
+  /// core::ConfigError naming the field.
+  void validate() const;
+
+  /// One line per group, for the start-of-run printout.
+  [[nodiscard]] std::string describe() const;
+};
+
+}  // namespace aerobat::planning

@@ -1,0 +1,277 @@
+#include "aerobat/planning/nmpc_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "aerobat/core/rotation.hpp"
+#include "aerobat/planning/linearization.hpp"
+#include "aerobat/planning/path_timed.hpp"
+
+namespace aerobat::planning {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+constexpr double kTrimStep_mps = 0.5;        // spacing of the trim table
+constexpr double kSmoothedSampleStep_m = 0.2;  // PlanResult::smoothed_samples spacing
+constexpr double kClearanceMargin_m = 0.02;  // horizon point moved to r + this
+
+TranscriptionOptions bandedTranscription(const NmpcOptions& o, double radius_m) {
+  TranscriptionOptions t = o.transcription;
+  if (o.altitude_band) {
+    // z ≥ floor + r and z ≤ ceiling − r: the band becomes floor/ceiling shifted by r.
+    t.floor_m = std::max(t.floor_m, o.geometry.rrt.z_min_m - radius_m);
+    t.ceiling_m = std::min(t.ceiling_m, o.geometry.rrt.z_max_m + radius_m);
+  }
+  return t;
+}
+
+}  // namespace
+
+NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core::ConfigNode& control) {
+  NmpcOptions o;
+  const NmpcOptions d;
+  o.geometry = PlanningOptions::fromConfig(planner);
+  o.transcription = TranscriptionOptions::fromConfig(planner);
+  o.tvlqr = control::TvlqrOptions::fromConfig(control);
+  o.latency_s = planner.getNumber("latency_s", d.latency_s, 0.0, 10.0);
+  o.reuse_rrt_path = planner.get<bool>("reuse_rrt_path", d.reuse_rrt_path);
+  o.altitude_band = planner.get<bool>("altitude_band", d.altitude_band);
+  return o;
+}
+
+std::string NmpcOptions::describe() const {
+  std::ostringstream os;
+  os << geometry.describe() << transcription.describe() << tvlqr.describe() << "nmpc: latency " << latency_s
+     << " s, control period " << control_period_s << " s, RRT path reuse " << (reuse_rrt_path ? "on" : "off")
+     << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
+  return os.str();
+}
+
+NmpcPlanner::NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions& options, std::uint64_t seed)
+    : options_(options),
+      dynamics_(airframe),
+      rrt_(options.geometry.rrt, seed),
+      smoother_(options.geometry.smoothing),
+      horizon_(makeHorizonSelector(options.geometry.horizon, options.frontier)),
+      transcription_(dynamics_,
+                     bandedTranscription(options, options.transcription.obstacle_radius_m > 0.0
+                                                      ? options.transcription.obstacle_radius_m
+                                                      : airframe.collision_radius_m)),
+      tvlqr_(options.tvlqr) {
+  const auto& lim = airframe.limits;
+  for (double v = lim.speed_min_mps; v <= lim.speed_max_mps + 1e-9; v += kTrimStep_mps) {
+    sim::TrimResult t = sim::trimLevelFlight(airframe, v);
+    if (t.success) trims_.push_back(std::move(t));
+  }
+  if (trims_.empty()) {
+    throw core::ConfigError("airframe '" + airframe.name + "': no level trim in its speed range; the planner needs one");
+  }
+}
+
+NmpcPlanner::~NmpcPlanner() = default;
+
+sim::TrimResult NmpcPlanner::trimAt(double speed_mps) const {
+  if (speed_mps <= trims_.front().airspeed_mps) return trims_.front();
+  if (speed_mps >= trims_.back().airspeed_mps) return trims_.back();
+  std::size_t i = 1;
+  while (trims_[i].airspeed_mps < speed_mps) ++i;
+  const sim::TrimResult& a = trims_[i - 1];
+  const sim::TrimResult& b = trims_[i];
+  const double f = (speed_mps - a.airspeed_mps) / (b.airspeed_mps - a.airspeed_mps);
+  sim::TrimResult t = a;
+  t.airspeed_mps = speed_mps;
+  t.x = (1.0 - f) * a.x + f * b.x;
+  t.u = (1.0 - f) * a.u + f * b.u;
+  t.pitch_rad = t.x[core::sx::kEuler + 1];
+  return t;
+}
+
+core::StateVector NmpcPlanner::horizonState(const HorizonPoint& horizon, const core::StateVector& start,
+                                            const mapping::DistanceField2D* field) const {
+  Eigen::Vector3d p = horizon.p_W;
+  const double r = transcription_.obstacleRadius();
+  if (field != nullptr) {
+    for (int i = 0; i < 3; ++i) {
+      Eigen::Vector2d grad;
+      const double d = field->distanceAndGradient(p.head<2>(), &grad);
+      if (d >= r + kClearanceMargin_m || grad.norm() < 1e-9) break;
+      p.head<2>() += (r + kClearanceMargin_m - d) * grad.normalized();
+    }
+  }
+  const Eigen::Vector2d v_xy = horizon.v_W.head<2>();
+  const double yaw = v_xy.norm() > 1e-6 ? std::atan2(v_xy.y(), v_xy.x()) : start[core::sx::kEuler + 2];
+  const sim::TrimResult trim = trimAt(horizon.v_W.norm());
+  return trim.stateAt(p, yaw);
+}
+
+core::TimeNs NmpcPlanner::startTime(core::TimeNs t_now_ns, const core::Trajectory* previous) const {
+  const core::TimeNs earliest = t_now_ns + core::secondsToNs(options_.latency_s);
+  if (previous == nullptr || !(previous->h_s > 0.0)) return earliest;
+  // The first knot of the previous plan at or after `earliest`, if it leaves an interval of it.
+  const double knots = core::nsToSeconds(earliest - previous->t_start_ns) / previous->h_s;
+  const auto j = static_cast<int>(std::ceil(knots - 1e-6));
+  if (j < 0 || j >= previous->intervals()) return earliest;
+  return std::max(earliest, previous->t_start_ns + core::secondsToNs(j * previous->h_s));
+}
+
+bool NmpcPlanner::segmentValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const mapping::DistanceField2D& field) const {
+  const double step = 0.5 * options_.geometry.rrt.motion_resolution_cells * field.resolution();
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / std::max(step, 1e-3))));
+  for (int i = 0; i <= n; ++i) {
+    if (!rrt_.isValid(a + (b - a) * (static_cast<double>(i) / n), field)) return false;
+  }
+  return true;
+}
+
+std::vector<Eigen::Vector3d> NmpcPlanner::reusablePath(const PlanRequest& request, const Eigen::Vector3d& start) const {
+  const PlanResult* prev = request.previous;
+  if (!options_.reuse_rrt_path || prev == nullptr || prev->rrt_status != RrtStatus::kSolved ||
+      prev->rrt_path.size() < 2 || (prev->goal_W - request.goal_W).norm() > 1e-9) {
+    return {};
+  }
+  const auto& w = prev->rrt_path;
+  // The segment the start projects onto most closely; continue from its end.
+  std::size_t best = 0;
+  double best_d = 1e300;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    const Eigen::Vector3d ab = w[i + 1] - w[i];
+    const double t = std::clamp((start - w[i]).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+    const double d = (w[i] + t * ab - start).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  std::vector<Eigen::Vector3d> path{start};
+  path.insert(path.end(), w.begin() + static_cast<std::ptrdiff_t>(best) + 1, w.end());
+  const mapping::DistanceField2D& field = request.map->distanceField();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (!segmentValid(path[i], path[i + 1], field)) return {};
+  }
+  return path;
+}
+
+std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
+  const mapping::DistanceField2D& field = request.map->distanceField();
+  const Eigen::Vector3d p_start = res.start_state.head<3>();
+  res.rrt_path = reusablePath(request, p_start);
+  if (!res.rrt_path.empty()) {
+    res.rrt_reused = true;
+    res.rrt_status = RrtStatus::kSolved;
+    return "";
+  }
+  // A start that drifted closer to a wall than the RRT clearance: plan from further out.
+  Eigen::Vector3d p_rrt = p_start;
+  p_rrt.z() = std::clamp(p_rrt.z(), options_.geometry.rrt.z_min_m, options_.geometry.rrt.z_max_m);
+  for (int i = 0; i < 3 && !rrt_.isValid(p_rrt, field); ++i) {
+    Eigen::Vector2d grad;
+    const double d = field.distanceAndGradient(p_rrt.head<2>(), &grad);
+    if (grad.norm() < 1e-9) break;
+    p_rrt.head<2>() += (rrt_.requiredClearance(field) - d + kClearanceMargin_m) * grad.normalized();
+  }
+  const RrtResult rrt = rrt_.plan(p_rrt, request.goal_W, field);
+  res.rrt_status = rrt.status;
+  res.rrt_path = rrt.waypoints;
+  if (!rrt.usable()) return std::string("rrt: ") + rrtStatusName(rrt.status);
+  if ((res.rrt_path.front() - p_start).norm() > 1e-9) res.rrt_path.insert(res.rrt_path.begin(), p_start);
+  return "";
+}
+
+TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& res) {
+  TimedPath path(smoother_.smooth(res.rrt_path), options_.geometry.speed);
+  if (path.empty()) return path;
+  for (double s = 0.0; s < path.length(); s += kSmoothedSampleStep_m) {
+    res.smoothed_samples.push_back(path.positionAt(path.tAt(s)));
+  }
+  res.smoothed_samples.push_back(path.positionAt(path.duration()));
+  HorizonContext ctx;
+  ctx.map = request.map;
+  ctx.current_grid = request.current_grid;
+  ctx.frontiers = request.frontiers;
+  ctx.goal_W = request.goal_W;
+  ctx.goal_tolerance_m = options_.goal_tolerance_m;
+  ctx.time_horizon_s = options_.geometry.horizon.time_horizon_s;
+  ctx.p_vehicle_W = res.start_state.head<3>();
+  ctx.t_now_ns = request.t_now_ns;
+  res.horizon = horizon_->select(path, ctx);
+  res.x_final = horizonState(res.horizon, res.start_state, &request.map->distanceField());
+  return path;
+}
+
+PlanResult NmpcPlanner::plan(const PlanRequest& request) {
+  const Clock::time_point t0 = Clock::now();
+  PlanResult res;
+  res.seq = ++seq_;
+  res.t_plan_ns = request.t_now_ns;
+  res.goal_W = request.goal_W;
+  const auto done = [&](const std::string& failure) {
+    res.failure = failure;
+    res.timings.total_ms = msSince(t0);
+    return res;
+  };
+  if (request.map == nullptr) return done("no map");
+
+  // 1. Start state (thesis §4.1), at t_now + latency snapped to the previous plan's knot grid.
+  Clock::time_point t = Clock::now();
+  const PlanResult* prev = request.previous;
+  const core::Trajectory* warm = prev != nullptr && prev->feasible && options_.transcription.warm_start &&
+                                         !prev->trajectory.empty()
+                                     ? &prev->trajectory
+                                     : nullptr;
+  const core::TimeNs t_start_ns = startTime(request.t_now_ns, warm);
+  CommandModel command = request.command;
+  command.control_period_s = options_.control_period_s;
+  res.start_state = predictStartState(dynamics_, request.x_now, request.t_now_ns,
+                                      core::nsToSeconds(t_start_ns - request.t_now_ns), command);
+  res.timings.predict_ms = msSince(t);
+  if (!res.start_state.allFinite()) return done("start state prediction is not finite");
+
+  // 2. RRT, or the previous path when it is still clear (fast path).
+  t = Clock::now();
+  const std::string path_failure = findPath(request, res);
+  res.timings.rrt_ms = msSince(t);
+  if (!path_failure.empty()) return done(path_failure);
+
+  // 3–4. Smoothing, time parametrisation, horizon point (thesis §4.2–4.3).
+  t = Clock::now();
+  const TimedPath path = smoothAndSelect(request, res);
+  res.timings.smoothing_ms = msSince(t);
+  if (path.empty()) return done("smoothing produced an empty path");
+
+  // 5. Direct transcription (thesis §4.3, eq. 4.1–4.2), seeded along the path to the horizon.
+  t = Clock::now();
+  TranscriptionProblem& problem = res.problem;
+  problem.t_start_ns = t_start_ns;
+  problem.x_initial = res.start_state;
+  problem.x_final = res.x_final;
+  problem.u_guess = trimAt(res.horizon.v_W.norm()).u;
+  problem.field = &request.map->distanceField();
+  const int n = transcription_.options().knots;
+  problem.guide_duration_s = res.horizon.t_s;
+  for (int k = 0; k <= n; ++k) problem.guide_p_W.push_back(path.positionAt(res.horizon.t_s * k / n));
+  TranscriptionResult tr = transcription_.solve(problem, warm);
+  problem.field = nullptr;  // the result does not keep the map alive
+  res.transcription = tr.stats;
+  res.trajectory = std::move(tr.trajectory);
+  res.timings.transcription_ms = msSince(t);
+  if (!tr.feasible) return done("transcription: " + tr.stats.message);
+
+  // 6. TVLQR gains (thesis §4.4, eq. 4.3–4.4).
+  t = Clock::now();
+  control::TvlqrResult gains = tvlqr_.solve(res.trajectory, makeLinearization(dynamics_), res.seq);
+  res.tvlqr = gains.stats;
+  res.timings.tvlqr_ms = msSince(t);
+  if (!gains.ok) return done("tvlqr: Riccati integration diverged");
+  res.policy = std::move(gains.policy);
+  res.feasible = true;
+  return done("");
+}
+
+}  // namespace aerobat::planning

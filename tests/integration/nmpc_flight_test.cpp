@@ -1,0 +1,35 @@
+// Closed-loop flights of the whole stack (thesis ch. 4): known map, true state, lockstep.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "aerobat/apps/mission.hpp"
+#include "aerobat/apps/run_command.hpp"
+
+namespace aerobat::apps {
+namespace {
+
+std::filesystem::path sourceDir() {
+  const char* d = std::getenv("AEROBAT_SOURCE_DIR");
+  return d ? std::filesystem::path(d) : std::filesystem::current_path();
+}
+
+TEST(NmpcFlight, KnownMapHallwayReachesTheGoal) {
+  const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {}, 1);
+  RunArgs args;
+  args.clock = "lockstep";
+  args.quiet = true;
+  FlightLog log;
+  const RunSummary s = flyMission(m, args, &log);
+  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_TRUE(s.success);
+  EXPECT_LE(s.goal_distance_m, m.goal.tolerance_m);
+  EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m);
+  // Replanning at 5 Hz over the flight, nearly all of it feasible.
+  EXPECT_GE(s.solves, static_cast<long long>(4.0 * s.flight_time_s));
+  EXPECT_GE(s.feasible, s.solves * 8 / 10);
+  for (const auto& t : s.tasks) EXPECT_EQ(t.deadline_misses, 0u) << t.name;
+}
+
+}  // namespace
+}  // namespace aerobat::apps

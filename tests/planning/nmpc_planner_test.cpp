@@ -1,0 +1,211 @@
+#include "aerobat/planning/nmpc_planner.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/sim/integrator.hpp"
+
+namespace aerobat::planning {
+namespace {
+
+using mapping::CellState;
+using mapping::OccupancyGrid2D;
+namespace sx = core::sx;
+
+sim::AirframeParams edge540() {
+  const char* env = std::getenv("AEROBAT_SOURCE_DIR");
+  const std::filesystem::path root =
+      env ? std::filesystem::path(env) : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
+  return sim::loadAirframe(root / "config/airframes/edge540.yaml");
+}
+
+/// 20 m × 15 m at 0.1 m, all wall except an L corridor 3 m wide: a horizontal leg
+/// x ∈ [1, 16], y ∈ [1, 4] and a vertical leg x ∈ [13, 16], y ∈ [1, 14].
+OccupancyGrid2D lCorridor() {
+  OccupancyGrid2D grid(200, 150, 0.1, Eigen::Vector2d::Zero(), CellState::kOccupied);
+  for (int r = 0; r < grid.height(); ++r) {
+    for (int c = 0; c < grid.width(); ++c) {
+      const Eigen::Vector2d p = grid.cellCenter(c, r);
+      const bool leg1 = p.x() > 1.0 && p.x() < 16.0 && p.y() > 1.0 && p.y() < 4.0;
+      const bool leg2 = p.x() > 13.0 && p.x() < 16.0 && p.y() > 1.0 && p.y() < 14.0;
+      if (leg1 || leg2) grid.set(c, r, CellState::kFree);
+    }
+  }
+  return grid;
+}
+
+NmpcOptions deterministicOptions() {
+  NmpcOptions o;
+  o.geometry.rrt.time_cap_ms = 0.0;  // iteration caps only: bit-identical
+  o.geometry.rrt.max_iterations = 5000;
+  o.transcription.max_solve_ms = 0.0;
+  return o;
+}
+
+class NmpcPlannerTest : public ::testing::Test {
+ protected:
+  sim::AirframeParams airframe_ = edge540();
+  std::shared_ptr<const mapping::MapSnapshot> map_ =
+      mapping::MapSnapshot::build(lCorridor(), mapping::UnknownPolicy::kOccupied, 0, 1);
+  sim::TrimResult trim_ = sim::trimLevelFlight(airframe_, 6.0);
+  Eigen::Vector3d goal_{14.5, 12.5, 1.5};
+
+  PlanRequest request(const Eigen::Vector3d& p, double yaw, core::TimeNs t_ns = 0) const {
+    PlanRequest r;
+    r.t_now_ns = t_ns;
+    r.x_now = trim_.stateAt(p, yaw);
+    r.command.held_input = trim_.u;
+    r.goal_W = goal_;
+    r.map = map_;
+    return r;
+  }
+
+  /// Clearance of every knot and collocation point of a trajectory.
+  double minClearance(const core::Trajectory& t) const {
+    double d = 1e9;
+    for (std::size_t k = 0; k < t.x.size(); ++k) {
+      d = std::min(d, map_->distanceField().distance(t.x[k].x(), t.x[k].y()));
+      if (k + 1 < t.x.size()) {
+        const core::StateVector xc = t.stateAt(t.t_start_ns + core::secondsToNs((k + 0.5) * t.h_s));
+        d = std::min(d, map_->distanceField().distance(xc.x(), xc.y()));
+      }
+    }
+    return d;
+  }
+};
+
+void report(const char* name, const PlanResult& r) {
+  std::printf(
+      "%s: feasible %d (%s) rrt %s%s, horizon (%.2f, %.2f) t %.2f s, transcription %d rounds / %d it, defect %.2e, "
+      "h %.3f s; ms: predict %.2f rrt %.2f smooth %.2f transcription %.2f tvlqr %.2f total %.2f\n",
+      name, r.feasible, r.failure.c_str(), rrtStatusName(r.rrt_status), r.rrt_reused ? " (reused)" : "",
+      r.horizon.p_W.x(), r.horizon.p_W.y(), r.horizon.t_s, r.transcription.al_rounds, r.transcription.iterations,
+      r.transcription.max_defect, r.transcription.h_s, r.timings.predict_ms, r.timings.rrt_ms,
+      r.timings.smoothing_ms, r.timings.transcription_ms, r.timings.tvlqr_ms, r.timings.total_ms);
+}
+
+TEST_F(NmpcPlannerTest, CycleFromTrimFlightIsFeasibleAndClearOfWalls) {
+  NmpcPlanner planner(airframe_, deterministicOptions(), 11);
+  const PlanResult r = planner.plan(request({2.5, 2.5, 1.5}, 0.0));
+  report("straight", r);
+  ASSERT_TRUE(r.feasible) << r.failure;
+  ASSERT_TRUE(r.policy.valid());
+  EXPECT_EQ(r.policy.seq, r.seq);
+  EXPECT_EQ(r.trajectory.t_start_ns, core::secondsToNs(planner.options().latency_s));
+  EXPECT_TRUE(r.failure.empty());
+  EXPECT_GE(r.rrt_path.size(), 3U);
+  EXPECT_FALSE(r.smoothed_samples.empty());
+  const double r_obs = planner.options().transcription.obstacle_radius_m;
+  EXPECT_EQ(r_obs, 0.55);  // FR23's constraint radius
+  EXPECT_GE(minClearance(r.trajectory), r_obs - planner.options().transcription.obstacle_tolerance_m);
+  // x_0 is the predicted start, x_N is in the final box around the horizon state.
+  EXPECT_LT((r.trajectory.x.front() - r.start_state).cwiseAbs().maxCoeff(), 1e-9);
+  const core::StateVector dN = r.trajectory.x.back() - r.x_final;
+  const StateBox& box = planner.options().transcription.final_box;
+  for (int i = 0; i < core::kStateDim; ++i) EXPECT_LE(std::abs(dN[i]), box[i] + 1e-3) << "component " << i;
+}
+
+TEST_F(NmpcPlannerTest, CornerCycleIsFeasibleAndClearOfWalls) {
+  NmpcPlanner planner(airframe_, deterministicOptions(), 12);
+  const PlanResult r = planner.plan(request({11.0, 2.5, 1.5}, 0.0));
+  report("corner", r);
+  ASSERT_TRUE(r.feasible) << r.failure;
+  EXPECT_GE(minClearance(r.trajectory),
+            planner.options().transcription.obstacle_radius_m - planner.options().transcription.obstacle_tolerance_m);
+}
+
+TEST_F(NmpcPlannerTest, SameSeedAndInputsGiveIdenticalCycles) {
+  NmpcPlanner a(airframe_, deterministicOptions(), 5);
+  NmpcPlanner b(airframe_, deterministicOptions(), 5);
+  PlanResult prev_a, prev_b;
+  for (int cycle = 0; cycle < 3; ++cycle) {
+    const core::TimeNs t = cycle * 200 * core::kNsPerMs;
+    PlanRequest ra = request({2.5 + 1.2 * cycle, 2.5, 1.5}, 0.0, t);
+    PlanRequest rb = ra;
+    if (cycle > 0) {
+      ra.previous = &prev_a;
+      rb.previous = &prev_b;
+      ra.command.policy = &prev_a.policy;
+      rb.command.policy = &prev_b.policy;
+    }
+    PlanResult pa = a.plan(ra);
+    PlanResult pb = b.plan(rb);
+    report("repeat", pa);
+    ASSERT_EQ(pa.feasible, pb.feasible);
+    ASSERT_EQ(pa.rrt_path.size(), pb.rrt_path.size());
+    for (std::size_t i = 0; i < pa.rrt_path.size(); ++i) EXPECT_EQ(pa.rrt_path[i], pb.rrt_path[i]);
+    ASSERT_EQ(pa.trajectory.x.size(), pb.trajectory.x.size());
+    EXPECT_EQ(pa.trajectory.h_s, pb.trajectory.h_s);
+    for (std::size_t k = 0; k < pa.trajectory.x.size(); ++k) {
+      EXPECT_EQ(pa.trajectory.x[k], pb.trajectory.x[k]);
+      EXPECT_EQ(pa.trajectory.u[k], pb.trajectory.u[k]);
+    }
+    ASSERT_EQ(pa.policy.gains.size(), pb.policy.gains.size());
+    for (std::size_t i = 0; i < pa.policy.gains.size(); ++i) EXPECT_EQ(pa.policy.gains[i], pb.policy.gains[i]);
+    EXPECT_EQ(pa.transcription.iterations, pb.transcription.iterations);
+    prev_a = std::move(pa);
+    prev_b = std::move(pb);
+  }
+}
+
+/// Receding-horizon flights through the L corridor to within 1 m of the goal (6 RRT seeds):
+/// plan every 0.2 s, fly the policy at 100 Hz (sim::rk4Step). A second planner with warm
+/// starts off gets the same requests. (In steady straight flight both need 3–4 LM
+/// iterations; warm starts save in the corner and the final approach.)
+TEST_F(NmpcPlannerTest, ClosedLoopFlightTurnsTheCornerAndWarmStartsSaveIterations) {
+  const sim::FixedWingDynamics dyn(airframe_);
+  NmpcOptions cold_options = deterministicOptions();
+  cold_options.transcription.warm_start = false;
+  control::InputLimits limits;
+  limits.u_min << -airframe_.limits.surface_rate_max_rad_s, airframe_.limits.throttle_min;
+  limits.u_max << airframe_.limits.surface_rate_max_rad_s, airframe_.limits.throttle_max;
+  int warm_iterations = 0, cold_iterations = 0, cycles = 0, warm_infeasible = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    NmpcPlanner warm(airframe_, deterministicOptions(), seed);
+    NmpcPlanner cold(airframe_, cold_options, seed);
+    core::StateVector x = trim_.stateAt({2.5, 2.5, 1.5}, 0.0);
+    core::TimeNs t = 0;
+    PlanResult last;  // last feasible plan: flown, and the warm start
+    double min_clearance = 1e9;
+    for (int cycle = 0; cycle < 25 && (x.head<2>() - goal_.head<2>()).norm() > 1.0; ++cycle) {
+      PlanRequest r = request(x.head<3>(), 0.0, t);
+      r.x_now = x;
+      if (last.feasible) {
+        r.previous = &last;
+        r.command.policy = &last.policy;
+      }
+      PlanResult pw = warm.plan(r);
+      const PlanResult pc = cold.plan(r);
+      EXPECT_TRUE(pw.transcription.warm_started || !last.feasible);
+      EXPECT_FALSE(pc.transcription.warm_started);
+      warm_iterations += pw.transcription.iterations;
+      cold_iterations += pc.transcription.iterations;
+      warm_infeasible += pw.feasible ? 0 : 1;
+      ++cycles;
+      if (pw.feasible) last = std::move(pw);
+      ASSERT_TRUE(last.feasible) << "no plan to fly in cycle " << cycle;
+      for (int k = 0; k < 20; ++k) {  // 0.2 s at 100 Hz
+        x = sim::rk4Step(dyn, x, last.policy.evaluate(t, x, limits), 0.01, 4);
+        t += 10 * core::kNsPerMs;
+        min_clearance = std::min(min_clearance, map_->distanceField().distance(x.x(), x.y()));
+      }
+    }
+    std::printf("seed %lu: ended %.2f m from the goal, min clearance %.3f m\n", static_cast<unsigned long>(seed),
+                (x.head<2>() - goal_.head<2>()).norm(), min_clearance);
+    EXPECT_LT((x.head<2>() - goal_.head<2>()).norm(), 1.0) << "seed " << seed;
+    // The flown path (not only the knots) keeps the airframe's sphere off the walls, with margin.
+    EXPECT_GT(min_clearance, airframe_.collision_radius_m + 0.1) << "seed " << seed;
+  }
+  std::printf("%d cycles: warm starts %d LM iterations, cold starts %d; %d warm cycles infeasible\n", cycles,
+              warm_iterations, cold_iterations, warm_infeasible);
+  EXPECT_LT(warm_iterations, cold_iterations);
+  EXPECT_LE(warm_infeasible, cycles / 10);
+}
+
+}  // namespace
+}  // namespace aerobat::planning
