@@ -9,9 +9,6 @@ constexpr double kHoldServoGain = 10.0;
 
 ControlTask::ControlTask(const Mission& mission, Channels& channels)
     : middleware::Task(mission.task("control")), mission_(mission), ch_(channels) {
-  const auto& lim = mission.airframe.limits;
-  limits_.u_min << -lim.surface_rate_max_rad_s, lim.throttle_min;
-  limits_.u_max << lim.surface_rate_max_rad_s, lim.throttle_max;
 }
 
 core::InputVector ControlTask::holdCommand(const sim::TrimResult& trim, const core::StateVector& x,
@@ -32,11 +29,11 @@ void ControlTask::step(core::TimeNs t_release_ns) {
   if (next_ && next_->tStartNs() <= t_release_ns) active_ = std::move(next_);
   const bool usable = active_ && t_release_ns <= active_->tEndNs();
   if (usable) {
-    pending_.u = active_->evaluate(t_release_ns, est.value.x, limits_);
+    pending_.u = active_->evaluate(t_release_ns, est.value.x, mission_.input_limits);
     pending_.policy_seq = active_->seq;
     pending_.holding = false;
   } else {
-    pending_.u = holdCommand(mission_.trim, est.value.x, limits_);
+    pending_.u = holdCommand(mission_.trim, est.value.x, mission_.input_limits);
     pending_.policy_seq = 0;
     pending_.holding = true;
     if (!was_holding_ && active_) {

@@ -7,9 +7,6 @@ PlanningTask::PlanningTask(const Mission& mission, Channels& channels)
       mission_(mission),
       ch_(channels),
       planner_(mission.airframe, mission.nmpc, mission.seed) {
-  const auto& lim = mission.airframe.limits;
-  limits_.u_min << -lim.surface_rate_max_rad_s, lim.throttle_min;
-  limits_.u_max << lim.surface_rate_max_rad_s, lim.throttle_max;
 }
 
 void PlanningTask::step(core::TimeNs t_release_ns) {
@@ -27,7 +24,7 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   req.previous = last_.get();
   req.command.policy = in_use_ ? in_use_.get() : nullptr;
   req.command.held_input = mission_.trim.u;
-  req.command.limits = limits_;
+  req.command.limits = mission_.input_limits;
   req.command.control_period_s = 1.0 / mission_.task("control").rateHz();
 
   auto result = std::make_unique<planning::PlanResult>(planner_.plan(req));

@@ -25,7 +25,6 @@ class ControlTask final : public middleware::Task {
  private:
   const Mission& mission_;
   Channels& ch_;
-  control::InputLimits limits_;
   PolicyPtr active_, next_;
   CommandMsg pending_;
   bool have_pending_ = false;

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "aerobat/control/tvlqr_policy.hpp"
 #include "aerobat/middleware/task_config.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
 #include "aerobat/sim/airframe.hpp"
@@ -77,6 +78,7 @@ struct Mission {
   std::shared_ptr<const sim::World> world;
   sim::AirframeParams airframe;
   sim::TrimResult trim;  ///< level flight at start.speed_mps
+  control::InputLimits input_limits;  ///< the airframe's surface-rate and throttle limits
 
   [[nodiscard]] const middleware::TaskConfig& task(const std::string& name) const { return tasks.at(name); }
   /// Multi-line description printed once at start.

@@ -28,7 +28,6 @@ class PlanningTask final : public middleware::Task {
   const Mission& mission_;
   Channels& ch_;
   planning::NmpcPlanner planner_;
-  control::InputLimits limits_;
   MapPtr map_;
   std::unique_ptr<planning::PlanResult> last_;        ///< previous cycle (warm start)
   PolicyPtr in_use_;                                   ///< newest policy handed to control
