@@ -44,7 +44,9 @@ void BM_ExecutorJitter(benchmark::State& state) {
     state.counters["overruns"] = static_cast<double>(s.overruns());
     state.counters["fifo"] = exec.threadSetup().at(0).fifo_ok ? 1.0 : 0.0;
     state.counters["mlock"] = exec.memoryLock().ok ? 1.0 : 0.0;
-    state.SetLabel(exec.threadSetup().at(0).text + "; " + exec.memoryLock().text);
+    std::string label;
+    for (const std::string& line : exec.setupReport()) label += (label.empty() ? "" : "; ") + line;
+    state.SetLabel(label);
   }
 }
 

@@ -10,11 +10,15 @@
 #include <sched.h>
 
 #include <readerwriterqueue/readerwriterqueue.h>
+#include <algorithm>
 #include <atomic>
 #include <boost/lockfree/spsc_queue.hpp>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <thread>
+#include <vector>
 
 #include "aerobat/middleware/spsc_queue.hpp"
 
@@ -142,9 +146,11 @@ void BM_RoundTrip(benchmark::State& state) {
                  (pinned && echo_pinned->value.load() == 1 ? " pinned" : " unpinned"));
 }
 
-// Interleave the three queues per figure so that machine noise hits them alike.
+// Many short repetitions, run in random interleaved order (see main): the noise of a shared
+// machine changes over seconds, and back-to-back repetitions would hand it to one queue.
+// Compare the medians.
 #define AEROBAT_QUEUE_BENCH(fn, Q) \
-  BENCHMARK_TEMPLATE(fn, Q)->UseRealTime()->Repetitions(5)->DisplayAggregatesOnly(true)
+  BENCHMARK_TEMPLATE(fn, Q)->UseRealTime()->MinTime(0.2)->Repetitions(12)->DisplayAggregatesOnly(true)
 AEROBAT_QUEUE_BENCH(BM_Throughput, AerobatQueue)->Unit(benchmark::kMillisecond);
 AEROBAT_QUEUE_BENCH(BM_Throughput, BoostQueue)->Unit(benchmark::kMillisecond);
 AEROBAT_QUEUE_BENCH(BM_Throughput, MoodycamelQueue)->Unit(benchmark::kMillisecond);
@@ -154,4 +160,18 @@ AEROBAT_QUEUE_BENCH(BM_RoundTrip, MoodycamelQueue)->Unit(benchmark::kNanosecond)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // Random interleaving on unless the command line says otherwise.
+  std::vector<char*> args(argv, argv + argc);
+  std::string interleave = "--benchmark_enable_random_interleaving=true";
+  const bool given = std::any_of(args.begin(), args.end(), [](const char* a) {
+    return std::string_view(a).starts_with("--benchmark_enable_random_interleaving");
+  });
+  if (!given) args.insert(args.begin() + 1, interleave.data());
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -61,7 +61,7 @@ TEST(MailboxStress, ReaderSeesWholeValuesInIncreasingGenerations) {
 }
 
 TEST(MailboxStress, SharedPointerPayloadsSurviveConcurrentReplacement) {
-  const std::uint64_t n = stressCount(1'000'000, 100'000);
+  const std::uint64_t n = stressCount(1'000'000, 200'000);
   Mailbox<std::shared_ptr<const Stamped>> box;
   std::thread writer([&] {
     for (std::uint64_t g = 1; g <= n; ++g) {

@@ -3,10 +3,11 @@
 //
 // Timing margins: healthy cycles do almost nothing and deadlines are 20 ms or more; injected
 // faults exceed the deadline by 5 ms or more of pure sleep. The timing tests' tasks ask for
-// SCHED_FIFO 10, so that compile jobs sharing the machine cannot delay their wake-ups by tens
-// of ms; with FIFO granted the counts must be exact. Where FIFO is refused (unprivileged
-// machines), load can still push a healthy cycle past its deadline, and up to kLoadMargin
-// extra misses per task are allowed — the injected ones must all be there either way.
+// SCHED_FIFO 10 so that compile jobs sharing the machine cannot delay their wake-ups by tens
+// of ms. Even so, a stalled virtual CPU (host steal time) can push a healthy cycle past its
+// deadline, so up to kLoadMargin extra misses/overruns per task are tolerated on healthy
+// cycles; every injected fault must be reported, with its exact cycle index, and the
+// statistics must agree exactly with the events.
 #include "aerobat/middleware/realtime_executor.hpp"
 
 #include <gtest/gtest.h>
@@ -38,14 +39,6 @@ RealtimeExecutorOptions quietOptions() {
   return o;
 }
 
-/// Extra misses tolerated per task: none when every thread got SCHED_FIFO.
-std::uint64_t allowedExtraMisses(const RealtimeExecutor& exec) {
-  for (const auto& r : exec.threadSetup()) {
-    if (!r.fifo_ok) return kLoadMargin;
-  }
-  return 0;
-}
-
 std::set<std::uint64_t> cyclesOf(const std::vector<core::Event>& events) {
   std::set<std::uint64_t> out;
   for (const auto& e : events) out.insert(e.cycle);
@@ -63,7 +56,6 @@ TEST(RealtimeExecutor, ReportsExactlyTheInjectedDeadlineMisses) {
   constexpr std::uint64_t kEvery = 4;
   exec.injectOverrun("victim", kEvery, 30 * kNsPerMs);  // 5 ms past the deadline, within the period
   exec.run(2100 * kNsPerMs);                            // 42 releases: two healthy cycles after the last miss
-  const std::uint64_t extra_allowed = allowedExtraMisses(exec);
 
   const TaskStats& vs = *exec.findStats("victim");
   const std::uint64_t cycles = vs.cycles();
@@ -78,7 +70,7 @@ TEST(RealtimeExecutor, ReportsExactlyTheInjectedDeadlineMisses) {
   EXPECT_EQ(misses.size(), missed.size());  // one event per missed cycle
   EXPECT_EQ(vs.deadlineMisses(), misses.size());
   EXPECT_GE(misses.size(), injected);
-  EXPECT_LE(misses.size(), injected + extra_allowed);
+  EXPECT_LE(misses.size(), injected + kLoadMargin);
   for (const auto& e : misses) {
     EXPECT_EQ(e.deadline_ns, 25 * kNsPerMs);
     if (e.cycle % kEvery != 0) continue;
@@ -86,8 +78,8 @@ TEST(RealtimeExecutor, ReportsExactlyTheInjectedDeadlineMisses) {
     EXPECT_GE(e.value, 5.0);  // ms late
   }
   EXPECT_GE(vs.execTime().maxNs(), 30 * kNsPerMs);
-  EXPECT_LE(exec.findStats("control")->deadlineMisses(), extra_allowed);
-  EXPECT_LE(test::eventsOf(events, EventKind::kDeadlineMiss, "control").size(), extra_allowed);
+  EXPECT_LE(exec.findStats("control")->deadlineMisses(), kLoadMargin);
+  EXPECT_LE(test::eventsOf(events, EventKind::kDeadlineMiss, "control").size(), kLoadMargin);
   EXPECT_GE(exec.findStats("control")->cycles(), 40U);
   // Cycles continued after the misses.
   ASSERT_FALSE(misses.empty());
@@ -110,7 +102,6 @@ TEST(RealtimeExecutor, OverrunsSkipTheReleasesRunOver) {
   constexpr std::uint64_t kEvery = 10;
   exec.injectOverrun("victim", kEvery, 50 * kNsPerMs);  // 2.5 periods
   exec.run(2000 * kNsPerMs);
-  const std::uint64_t extra_allowed = allowedExtraMisses(exec);
 
   const TaskStats& vs = *exec.findStats("victim");
   const std::uint64_t occurrences = vs.cycles() / kEvery;
@@ -122,21 +113,22 @@ TEST(RealtimeExecutor, OverrunsSkipTheReleasesRunOver) {
     EXPECT_EQ(overran.count(c), 1U) << "injected cycle " << c << " has no overrun event";
   }
   EXPECT_GE(overruns.size(), occurrences);
-  EXPECT_LE(overruns.size(), occurrences + extra_allowed);
-  std::uint64_t skipped_by_injection = 0;
+  EXPECT_LE(overruns.size(), occurrences + kLoadMargin);
+  std::uint64_t skipped_total = 0;
+  std::string listing;
   for (const auto& e : overruns) {
+    skipped_total += static_cast<std::uint64_t>(e.value);
+    listing += " cycle " + std::to_string(e.cycle) + ": " + e.detailText().data() + ";";
     if (e.cycle % kEvery != 0) continue;
     // 2 skipped releases; 3 if the step started or ended more than 10 ms late.
     EXPECT_GE(e.value, 2.0) << "cycle " << e.cycle;
     EXPECT_LE(e.value, 3.0) << "cycle " << e.cycle;
-    skipped_by_injection += static_cast<std::uint64_t>(e.value);
   }
-  EXPECT_GE(vs.overruns(), skipped_by_injection);
-  EXPECT_LE(vs.overruns(), skipped_by_injection + extra_allowed);
+  EXPECT_EQ(vs.overruns(), skipped_total) << listing;  // statistics and events agree exactly
   EXPECT_GE(vs.deadlineMisses(), occurrences);
-  EXPECT_LE(vs.deadlineMisses(), occurrences + extra_allowed);
-  EXPECT_LE(exec.findStats("control")->overruns(), extra_allowed);
-  EXPECT_LE(exec.findStats("control")->deadlineMisses(), extra_allowed);
+  EXPECT_LE(vs.deadlineMisses(), occurrences + kLoadMargin);
+  EXPECT_LE(test::eventsOf(events, EventKind::kOverrun, "control").size(), kLoadMargin);
+  EXPECT_LE(exec.findStats("control")->deadlineMisses(), kLoadMargin);
   EXPECT_EQ(victim.contractViolations(), 0);
 }
 

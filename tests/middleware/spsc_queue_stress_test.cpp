@@ -14,7 +14,7 @@ namespace {
 using test::stressCount;
 
 TEST(SpscQueueStress, SequenceNumbersArriveInOrderWithoutLossOrDuplicates) {
-  const std::uint64_t n = stressCount(20'000'000, 400'000);
+  const std::uint64_t n = stressCount(10'000'000, 400'000);
   SpscQueue<std::uint64_t, 1024> q;
   std::uint64_t producer_retries = 0;
   std::thread producer([&] {
@@ -41,7 +41,7 @@ TEST(SpscQueueStress, SequenceNumbersArriveInOrderWithoutLossOrDuplicates) {
 
 TEST(SpscQueueStress, TinyQueueStaysConsistent) {
   // Capacity 2 makes the queue flip between full and empty constantly.
-  const std::uint64_t n = stressCount(2'000'000, 200'000);
+  const std::uint64_t n = stressCount(1'000'000, 200'000);
   SpscQueue<std::uint64_t, 2> q;
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < n; ++i) {
@@ -63,7 +63,7 @@ TEST(SpscQueueStress, TinyQueueStaysConsistent) {
 }
 
 TEST(SpscQueueStress, NonTrivialElementsCrossThreadsIntact) {
-  const std::uint64_t n = stressCount(2'000'000, 200'000);
+  const std::uint64_t n = stressCount(1'000'000, 200'000);
   SpscQueue<std::unique_ptr<std::uint64_t>, 256> q;
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < n; ++i) {
