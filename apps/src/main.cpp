@@ -1,9 +1,11 @@
 // The `aerobat` executable: dispatches to the commands of DESIGN.md §5.
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "aerobat/apps/campaign_command.hpp"
 #include "aerobat/apps/cli.hpp"
 #include "aerobat/apps/run_command.hpp"
 #include "aerobat/apps/tool_commands.hpp"
@@ -22,7 +24,11 @@ int main(int argc, char** argv) {
     if (command == "run") return runCommand(parseRunArgs(args));
     if (command == "render") return renderCommand(parseRenderArgs(args));
     if (command == "trim") return trimCommand(parseTrimArgs(args));
-    if (command == "campaign" || command == "monitor") {
+    if (command == "campaign") {
+      // Runs are child processes of this very executable.
+      return campaignCommand(parseCampaignArgs(args), std::filesystem::read_symlink("/proc/self/exe"));
+    }
+    if (command == "monitor") {
       std::fprintf(stderr, "aerobat: '%s' is not available in this version yet\n", command.c_str());
       return 2;
     }

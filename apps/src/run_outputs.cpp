@@ -100,7 +100,9 @@ void writeEventsJsonl(const std::filesystem::path& p, const FlightLog& log) {
   }
 }
 
-/// The map the planner used, as an OctoMap: occupied cells extruded to the wall height.
+/// The map the planner used, as an OctoMap: the surface of the occupied regions (occupied
+/// cells next to a non-occupied one) extruded to the wall height. Solid interiors are left out:
+/// no sensor sees them, and they would make the tree millions of nodes (seconds per run).
 void writeMapBt(const std::filesystem::path& p, const Mission& mission, const FlightLog& log) {
   const double res = mission.world->resolution();
   octomap::OcTree tree(res);
@@ -115,7 +117,13 @@ void writeMapBt(const std::filesystem::path& p, const Mission& mission, const Fl
     const auto& g = log.map->grid();
     for (int r = 0; r < g.height(); ++r) {
       for (int c = 0; c < g.width(); ++c) {
-        if (g.at(c, r) == mapping::CellState::kOccupied) {
+        if (g.at(c, r) != mapping::CellState::kOccupied) continue;
+        const bool surface = c == 0 || r == 0 || c + 1 == g.width() || r + 1 == g.height() ||
+                             g.at(c - 1, r) != mapping::CellState::kOccupied ||
+                             g.at(c + 1, r) != mapping::CellState::kOccupied ||
+                             g.at(c, r - 1) != mapping::CellState::kOccupied ||
+                             g.at(c, r + 1) != mapping::CellState::kOccupied;
+        if (surface) {
           const Eigen::Vector2d w = g.cellCenter(c, r);
           addColumn(w.x(), w.y());
         }

@@ -1,0 +1,73 @@
+#pragma once
+/// \file campaign_command.hpp
+/// `aerobat campaign`: many lockstep runs of one mission over a grid of settings, one child
+/// process per run (a crash stays a crash of one run), aggregated into the thesis' table
+/// layout (Tables 6.1 and 6.2: successes / runs per setting).
+///
+/// Layout of `--out DIR`:
+///   DIR/table.md, DIR/table.json            the aggregated table (DESIGN.md §5)
+///   DIR/<cell>/seed_<S>/summary.json, ...   every output of each run (`aerobat run --out`)
+///   DIR/<cell>/seed_<S>/run.log             the run's stdout and stderr
+/// `<cell>` names the varied settings (`sensor-lidar__planner.horizon-time`), or `runs` when
+/// nothing is varied. Run i of every cell uses seed `--seed` + i, so cells are paired: the
+/// same initial perturbations meet every setting.
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "aerobat/apps/cli.hpp"
+
+namespace aerobat::apps {
+
+/// One combination of the varied settings (key, value), in `--vary` order.
+using CampaignCell = std::vector<std::pair<std::string, std::string>>;
+
+/// Every combination of the `--vary` lists, the first key varying slowest; one empty cell when
+/// nothing is varied.
+[[nodiscard]] std::vector<CampaignCell> campaignCells(const CampaignArgs& args);
+
+/// Folder name of a cell inside the campaign's output folder.
+[[nodiscard]] std::string cellFolderName(const CampaignCell& cell);
+
+/// What one run left in its summary.json (or why it has none).
+struct CampaignRunResult {
+  unsigned long seed = 0;
+  bool completed = false;  ///< the child exited 0 and wrote a readable summary.json
+  std::string failure;     ///< when not completed: exit status or unreadable summary
+  std::string outcome;     ///< reached | collided | timeout | aborted
+  bool success = false;
+  double goal_distance_m = 0.0;
+  double flight_time_s = 0.0;
+  double min_clearance_m = 0.0;
+  double position_rmse_m = 0.0;
+  double final_position_error_m = 0.0;
+  long long solves = 0, feasible = 0;
+  double solve_p50_ms = 0.0;
+  long long planning_misses = 0, control_misses = 0;
+  double wall_s = 0.0;  ///< wall-clock duration of the child process
+};
+
+/// Read a run's summary.json. Throws std::runtime_error naming the file when it is missing or
+/// lacks a field of the DESIGN.md §5 schema.
+[[nodiscard]] CampaignRunResult readRunSummary(const std::filesystem::path& summary_json);
+
+struct CampaignCellResult {
+  CampaignCell cell;
+  std::vector<CampaignRunResult> runs;  ///< in seed order
+  [[nodiscard]] long successes() const;
+  [[nodiscard]] long completed() const;
+};
+
+/// table.md (thesis layout: rows = values of the first varied key, columns = the last one's;
+/// one row per combination of the middle keys) followed by a per-cell detail table.
+[[nodiscard]] std::string campaignTableMarkdown(const CampaignArgs& args, const std::vector<CampaignCellResult>& cells);
+[[nodiscard]] std::string campaignTableJson(const CampaignArgs& args, const std::vector<CampaignCellResult>& cells);
+
+/// The whole command. `exe` is the `aerobat` executable the runs are started from. Validates
+/// the mission once per cell (core::ConfigError before any run starts). Returns 0 when every
+/// run completed whatever its outcome, 1 when a run crashed or the campaign was interrupted.
+int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe);
+
+}  // namespace aerobat::apps
