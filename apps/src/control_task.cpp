@@ -1,5 +1,10 @@
 #include "aerobat/apps/control_task.hpp"
 
+#include "aerobat/control/lqr.hpp"
+#include "aerobat/core/rotation.hpp"
+#include "aerobat/planning/linearization.hpp"
+#include "aerobat/sim/fixed_wing_dynamics.hpp"
+
 namespace aerobat::apps {
 
 namespace {
@@ -9,6 +14,35 @@ constexpr double kHoldServoGain = 10.0;
 
 ControlTask::ControlTask(const Mission& mission, Channels& channels)
     : middleware::Task(mission.task("control")), mission_(mission), ch_(channels) {
+  // The hold's gain, once, before any thread starts (the CARE solve takes milliseconds).
+  const sim::FixedWingDynamics dynamics(mission.airframe);
+  control::StateMatrix A;
+  control::InputMatrix B;
+  core::StateVector f;
+  planning::linearize(dynamics, mission.trim.x, mission.trim.u, A, B, &f);
+  trim_velocity_W_ = f.segment<3>(core::sx::kPos);
+  const control::SquareMatrix<core::kStateDim> Q = mission.nmpc.tvlqr.Q_diag.asDiagonal();
+  const control::SquareMatrix<core::kInputDim> R = mission.nmpc.tvlqr.R_diag.asDiagonal();
+  const auto lqr = control::solveLqr<core::kStateDim, core::kInputDim>(A, B, Q, R);
+  hold_gain_ok_ = mission.trim.success && lqr.success && lqr.K.allFinite();
+  if (hold_gain_ok_) hold_gain_ = lqr.K;
+}
+
+core::InputVector ControlTask::levelHoldCommand(core::TimeNs t_ns, core::TimeNs t_hold_ns,
+                                                const core::StateVector& x_hold, const core::StateVector& x) const {
+  if (!hold_gain_ok_) return holdCommand(mission_.trim, x, mission_.input_limits);
+  const double yaw = x_hold[core::sx::kEuler + 2];
+  const Eigen::Matrix3d R_heading = core::eulerToRotation(Eigen::Vector3d(0.0, 0.0, yaw));
+  const double dt_s = core::nsToSeconds(t_ns - t_hold_ns);
+  // Reference: trim, at the hold's start position moved along its heading, yaw = that heading.
+  core::StateVector x_ref = mission_.trim.x;
+  x_ref.segment<3>(core::sx::kPos) = x_hold.segment<3>(core::sx::kPos) + R_heading * trim_velocity_W_ * dt_s;
+  x_ref[core::sx::kEuler + 2] = yaw;
+  core::StateVector dx = x - x_ref;
+  dx.segment<3>(core::sx::kPos) = R_heading.transpose() * dx.segment<3>(core::sx::kPos);
+  for (int i = 0; i < 3; ++i) dx[core::sx::kEuler + i] = core::wrapAngle(dx[core::sx::kEuler + i]);
+  const core::InputVector u = hold_gain_ * dx + mission_.trim.u;
+  return u.cwiseMax(mission_.input_limits.u_min).cwiseMin(mission_.input_limits.u_max);
 }
 
 core::InputVector ControlTask::holdCommand(const sim::TrimResult& trim, const core::StateVector& x,
@@ -33,7 +67,11 @@ void ControlTask::step(core::TimeNs t_release_ns) {
     pending_.policy_seq = active_->seq;
     pending_.holding = false;
   } else {
-    pending_.u = holdCommand(mission_.trim, est.value.x, mission_.input_limits);
+    if (!was_holding_) {
+      t_hold_ns_ = t_release_ns;
+      x_hold_ = est.value.x;
+    }
+    pending_.u = levelHoldCommand(t_release_ns, t_hold_ns_, x_hold_, est.value.x);
     pending_.policy_seq = 0;
     pending_.holding = true;
     if (!was_holding_ && active_) {

@@ -1,9 +1,16 @@
 #pragma once
 /// \file control_task.hpp
 /// The `control` task (thesis §4.4): u = K(t)(x − x0(t)) + u0(t) from the newest TVLQR policy
-/// whose start time has come, clamped to the input limits. Without a valid policy it holds a
-/// level-flight command (trim throttle, surfaces driven back to their trim deflections) and
-/// raises a no_policy event once per entry into that mode.
+/// whose start time has come, clamped to the input limits. Without a valid policy it holds
+/// level flight and raises a no_policy event once per entry into that mode.
+///
+/// Level-flight hold: an infinite-horizon LQR about level trim at the start speed (A, B by
+/// autodiff at the trim, Q and R of the mission's `control:` block, gain solved once at
+/// construction). The reference is the straight, level line from where the vehicle was when the
+/// hold began, along its heading then, at trim speed; position and yaw errors are taken in that
+/// heading's frame, so the one gain (computed at yaw 0) serves every heading. If the LQR cannot
+/// be solved for an airframe, the hold falls back to trim throttle with the surfaces servoed to
+/// their trim deflections (said once in the setup report).
 
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/mission.hpp"
@@ -18,9 +25,16 @@ class ControlTask final : public middleware::Task {
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
 
-  /// Level-flight hold: surfaces servo to trim deflections, trim throttle (public for tests).
+  /// Fallback hold: surfaces servo to trim deflections, trim throttle (public for tests).
   [[nodiscard]] static core::InputVector holdCommand(const sim::TrimResult& trim, const core::StateVector& x,
                                                      const control::InputLimits& limits);
+
+  /// The LQR hold's command at `t_ns` for a hold that began at `t_hold_ns` in state `x_hold`
+  /// (public for tests). Falls back to holdCommand() when the gain is not available.
+  [[nodiscard]] core::InputVector levelHoldCommand(core::TimeNs t_ns, core::TimeNs t_hold_ns,
+                                                   const core::StateVector& x_hold, const core::StateVector& x) const;
+  /// Whether the LQR hold gain was solved (any thread after construction).
+  [[nodiscard]] bool hasLqrHold() const noexcept { return hold_gain_ok_; }
 
  private:
   const Mission& mission_;
@@ -29,6 +43,11 @@ class ControlTask final : public middleware::Task {
   CommandMsg pending_;
   bool have_pending_ = false;
   bool was_holding_ = false;
+  core::TimeNs t_hold_ns_ = 0;
+  core::StateVector x_hold_ = core::StateVector::Zero();
+  bool hold_gain_ok_ = false;
+  Eigen::Matrix<double, core::kInputDim, core::kStateDim> hold_gain_ = decltype(hold_gain_)::Zero();
+  Eigen::Vector3d trim_velocity_W_ = Eigen::Vector3d::Zero();  ///< position rate at trim, yaw 0
   std::uint64_t seq_ = 0, cycle_ = 0;
 };
 
