@@ -4,7 +4,10 @@
 //    per iteration; items/s is the figure.
 //  - RoundTrip: ping-pong over two queues (CPU 0 -> CPU 1 -> CPU 0); time per iteration is
 //    one round trip (two hand-offs).
-// Pinning is reported in the label ("pinned" or "unpinned").
+// Pinning is reported in the label ("pinned" or "unpinned"). Both threads also ask for
+// SCHED_FIFO 10 (granted to root): on a shared 2-core machine a spinning benchmark thread that
+// loses its CPU to a compile job turns a ~1 µs round trip into a scheduler time slice, so
+// without it the figures measure the load, not the queues ("fifo" in the label when granted).
 #include <benchmark/benchmark.h>
 #include <pthread.h>
 #include <sched.h>
@@ -28,12 +31,28 @@ constexpr std::size_t kCapacity = 1024;
 constexpr std::int64_t kItemsPerIteration = 1 << 20;
 constexpr std::int64_t kStop = -1;
 
+std::atomic<int> g_fifo_refused{0};
+
 bool pinTo(int cpu) {
+  sched_param param{};
+  param.sched_priority = 10;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) != 0) g_fifo_refused.store(1);
   if (std::thread::hardware_concurrency() < 2) return false;
   cpu_set_t set;
   CPU_ZERO(&set);
   CPU_SET(static_cast<unsigned>(cpu), &set);
   return pthread_setaffinity_np(pthread_self(), sizeof(set), &set) == 0;
+}
+
+/// The benchmark's own thread back to normal scheduling on every CPU; the label's suffix.
+std::string unpinMain(bool pinned) {
+  sched_param param{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &param);
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (unsigned c = 0; c < std::thread::hardware_concurrency(); ++c) CPU_SET(c, &set);
+  pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+  return std::string(pinned ? " pinned" : " unpinned") + (g_fifo_refused.load() ? "" : " fifo");
 }
 
 struct AerobatQueue {
@@ -107,7 +126,7 @@ void BM_Throughput(benchmark::State& state) {
   if (disorder->value.load() != 0) state.SkipWithError("items arrived out of order");
   state.SetItemsProcessed(state.iterations() * kItemsPerIteration);
   const bool pinned = producer_pinned && consumer_pinned->value.load() == 1;
-  state.SetLabel(std::string(Q::kName) + (pinned ? " pinned" : " unpinned"));
+  state.SetLabel(std::string(Q::kName) + unpinMain(pinned));
 }
 
 template <typename Q>
@@ -142,8 +161,7 @@ void BM_RoundTrip(benchmark::State& state) {
   }
   echo.join();
   if (v != i - 1) state.SkipWithError("wrong echo");
-  state.SetLabel(std::string(Q::kName) +
-                 (pinned && echo_pinned->value.load() == 1 ? " pinned" : " unpinned"));
+  state.SetLabel(std::string(Q::kName) + unpinMain(pinned && echo_pinned->value.load() == 1));
 }
 
 // Many short repetitions, run in random interleaved order (see main): the noise of a shared
