@@ -58,9 +58,21 @@ void ControlTask::step(core::TimeNs t_release_ns) {
   const auto est = ch_.estimate_to_control.read();
   if (est.generation == 0 || !est.value.valid) return;  // nothing to act on yet: sim holds trim
   PolicyPtr incoming;
-  if (ch_.policy.tryRead(incoming) && incoming && incoming->valid()) next_ = std::move(incoming);
-  // Switch to the newest policy once its start time has come.
-  if (next_ && next_->tStartNs() <= t_release_ns) active_ = std::move(next_);
+  if (ch_.policy.tryRead(incoming) && incoming && incoming->valid()) {
+    if (waiting_count_ == kMaxWaiting) {  // never seen: the oldest waiting one would start first
+      waiting_[waiting_head_].reset();
+      waiting_head_ = (waiting_head_ + 1) % kMaxWaiting;
+      --waiting_count_;
+    }
+    waiting_[(waiting_head_ + waiting_count_) % kMaxWaiting] = std::move(incoming);
+    ++waiting_count_;
+  }
+  // Switch to each waiting policy once its start time has come; the latest started one wins.
+  while (waiting_count_ > 0 && waiting_[waiting_head_]->tStartNs() <= t_release_ns) {
+    active_ = std::move(waiting_[waiting_head_]);
+    waiting_head_ = (waiting_head_ + 1) % kMaxWaiting;
+    --waiting_count_;
+  }
   const bool usable = active_ && t_release_ns <= active_->tEndNs();
   if (usable) {
     pending_.u = active_->evaluate(t_release_ns, est.value.x, mission_.input_limits);

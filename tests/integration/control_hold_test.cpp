@@ -1,6 +1,6 @@
-// The control task's level-flight hold (no policy): the LQR about trim recovers a perturbed
-// entry and flies the straight, level line of its heading; the surface-servo fallback alone
-// does not hold the line.
+// The control task: the level-flight hold (no policy) — the LQR about trim recovers a perturbed
+// entry and flies the straight, level line of its heading, the surface-servo fallback alone
+// does not hold the line — and the hand-over between policies that arrive before their start.
 #include <cmath>
 #include <filesystem>
 
@@ -87,6 +87,62 @@ TEST(ControlHold, TheServoFallbackAloneDriftsOffTheLine) {
   });
   // Nothing corrects heading or position: this is why the hold is an LQR.
   EXPECT_GT(fallback.cross_track_m, 1.0);
+}
+
+/// A constant-input policy over [t_start, t_start + 1 s] tagged with `seq`.
+PolicyPtr constantPolicy(std::uint64_t seq, core::TimeNs t_start_ns) {
+  auto p = std::make_shared<control::TvlqrPolicy>();
+  p->seq = seq;
+  p->nominal.t_start_ns = t_start_ns;
+  p->nominal.h_s = 0.25;
+  for (int k = 0; k <= 4; ++k) {
+    p->nominal.x.push_back(core::StateVector::Zero());
+    p->nominal.xdot.push_back(core::StateVector::Zero());
+    core::InputVector u;
+    u << 0.0, 0.0, 0.0, 0.1 * static_cast<double>(seq);
+    p->nominal.u.push_back(u);
+  }
+  p->t_gain_start_ns = t_start_ns;
+  p->gain_dt_s = 1.0;
+  p->gains = {control::GainMatrix::Zero(), control::GainMatrix::Zero()};
+  return p;
+}
+
+TEST(ControlTask, APolicyArrivingBeforeThePreviousOneStartedDoesNotDisplaceIt) {
+  // Real-time timing: each plan is published ~7 ms after its 5 Hz release, starting at release +
+  // latency rounded up to the previous plan's knots, i.e. after the next plan has arrived.
+  const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {});
+  auto ch = std::make_unique<Channels>();
+  ControlTask control(m, *ch);
+  EstimateMsg est;
+  est.valid = true;
+  est.x = m.trim.x;
+  ch->estimate_to_control.write(est);
+  const auto ms = [](double v) { return static_cast<core::TimeNs>(v * 1e6); };
+  auto stepAt = [&](double t_ms) {
+    control.step(ms(t_ms));
+    control.commit(ms(t_ms));
+    CommandMsg c;
+    EXPECT_TRUE(ch->command.tryRead(c));
+    return c;
+  };
+  ch->policy.write(constantPolicy(1, ms(0)));
+  EXPECT_EQ(stepAt(0).policy_seq, 1U);
+  ch->policy.write(constantPolicy(2, ms(300)));  // plan 2: arrives at 7 ms, starts at 300 ms
+  EXPECT_EQ(stepAt(10).policy_seq, 1U);
+  ch->policy.write(constantPolicy(3, ms(500)));  // plan 3: arrives at 207 ms, starts at 500 ms
+  EXPECT_EQ(stepAt(210).policy_seq, 1U);
+  EXPECT_EQ(stepAt(300).policy_seq, 2U);  // plan 2 took over at its start, not displaced by 3
+  ch->policy.write(constantPolicy(4, ms(700)));
+  EXPECT_EQ(stepAt(410).policy_seq, 2U);
+  const CommandMsg at3 = stepAt(500);
+  EXPECT_EQ(at3.policy_seq, 3U);
+  EXPECT_NEAR(at3.u[core::su::kThrottle], 0.3, 1e-12);
+  // Plans stop arriving: 4 runs to its end, then the hold takes over.
+  EXPECT_EQ(stepAt(1600).policy_seq, 4U);
+  const CommandMsg held = stepAt(1800);
+  EXPECT_TRUE(held.holding);
+  EXPECT_EQ(held.policy_seq, 0U);
 }
 
 }  // namespace

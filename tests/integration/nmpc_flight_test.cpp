@@ -1,4 +1,5 @@
-// Closed-loop flights of the whole stack (thesis ch. 4): known map, true state, lockstep.
+// Closed-loop flights of the whole stack (thesis ch. 4): known map, true state, lockstep and
+// real time.
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -29,6 +30,28 @@ TEST(NmpcFlight, KnownMapHallwayReachesTheGoal) {
   EXPECT_GE(s.solves, static_cast<long long>(4.0 * s.flight_time_s));
   EXPECT_GE(s.feasible, s.solves * 8 / 10);
   for (const auto& t : s.tasks) EXPECT_EQ(t.deadline_misses, 0u) << t.name;
+}
+
+TEST(NmpcFlight, KnownMapHallwayReachesTheGoalInRealTime) {
+  // Real time publishes each plan milliseconds after its release (lockstep: at release +
+  // deadline), so policies queue up in control before they start: this flight is what caught a
+  // hand-over that let the active policy run out. Deadline misses are not asserted (a shared
+  // machine stalls); the flight must still succeed on nearly all-feasible plans.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "real-time flight: sanitizer builds run the planner 5-15x slower than its deadline";
+#endif
+  const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {}, 2);
+  RunArgs args;
+  args.clock = "realtime";
+  args.quiet = true;
+  FlightLog log;
+  const RunSummary s = flyMission(m, args, &log);
+  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_GE(s.solves, static_cast<long long>(4.0 * s.flight_time_s));
+  EXPECT_GE(s.feasible, s.solves * 8 / 10);
+  int no_policy = 0;
+  for (const auto& e : log.events) no_policy += e.kind == core::EventKind::kNoPolicy;
+  EXPECT_EQ(no_policy, 0);
 }
 
 }  // namespace

@@ -1,7 +1,12 @@
 #pragma once
 /// \file control_task.hpp
 /// The `control` task (thesis §4.4): u = K(t)(x − x0(t)) + u0(t) from the newest TVLQR policy
-/// whose start time has come, clamped to the input limits. Without a valid policy it holds
+/// whose start time has come, clamped to the input limits. Policies that arrive before their
+/// start time wait in a short queue in arrival order (start times increase): in real time the
+/// planner publishes a plan milliseconds after its release, with a start time up to latency +
+/// one knot interval later, so the next plan can arrive before the previous one has started;
+/// a single "next" slot would let it displace the one whose start is due first (and, cycle after
+/// cycle, let the active policy run out). Without a valid policy it holds
 /// level flight and raises a no_policy event once per entry into that mode.
 ///
 /// Level-flight hold: an infinite-horizon LQR about level trim at the start speed (A, B by
@@ -11,6 +16,8 @@
 /// heading's frame, so the one gain (computed at yaw 0) serves every heading. If the LQR cannot
 /// be solved for an airframe, the hold falls back to trim throttle with the surfaces servoed to
 /// their trim deflections (said once in the setup report).
+
+#include <array>
 
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/mission.hpp"
@@ -39,7 +46,11 @@ class ControlTask final : public middleware::Task {
  private:
   const Mission& mission_;
   Channels& ch_;
-  PolicyPtr active_, next_;
+  /// Policies received but not started, oldest first (a fixed ring: no allocation per cycle).
+  static constexpr std::size_t kMaxWaiting = 4;
+  std::array<PolicyPtr, kMaxWaiting> waiting_{};
+  std::size_t waiting_head_ = 0, waiting_count_ = 0;
+  PolicyPtr active_;
   CommandMsg pending_;
   bool have_pending_ = false;
   bool was_holding_ = false;
