@@ -49,6 +49,21 @@ void checkRates(const ConfigNode& root, const Mission& m) {
   if (m.camera.rate_hz > sim_hz) root.fail("sensors.camera.rate_hz", "must not exceed the sim rate");
 }
 
+/// mapping: block and planner.prediction_s (thesis §6.2–6.4).
+void readMapping(const ConfigNode& root, Mission& m) {
+  m.mapping = mapping::MappingOptions::fromConfig(root.child("mapping"));
+  m.nmpc.frontier.search = m.mapping.frontier;
+  const ConfigNode planner = root.child("planner");
+  const bool frontier_prediction = m.nmpc.geometry.horizon.method == planning::HorizonMethod::kFrontierPrediction;
+  m.prediction_s = planner.getNumber("prediction_s", frontier_prediction ? 0.1 : 0.0, 0.0, 2.0);
+  // Unknown space counts as free for the RRT: a single tree picks its exit from the known
+  // pocket at random (NmpcPlanner, best of N). Every horizon method gets the same planner.
+  if (m.map == "observed" && !planner.has("rrt_attempts")) m.nmpc.rrt_attempts = 4;
+  if (m.prediction_s > 0.0 && m.map != "observed") {
+    planner.fail("prediction_s", "map prediction needs map: observed (got map: " + m.map + ")");
+  }
+}
+
 }  // namespace
 
 Mission loadMission(const std::filesystem::path& path, const std::vector<std::string>& sets,
@@ -79,7 +94,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.perturbation.orientation_rad = pert.getNumber("orientation_rad", 0.1, 0.0, 1.0);
   m.time_limit_s = root.getNumber("time_limit_s", 60.0, 0.1, 3600.0);
   m.sensor = root.getEnum("sensor", "lidar", {"lidar", "stereo"});
-  m.map = root.getEnum("map", "known", {"known"});
+  m.map = root.getEnum("map", "known", {"known", "observed"});
   m.estimator = root.getEnum("estimator", "truth", {"truth", "imu"});
   m.sim_substeps = static_cast<int>(root.child("sim").getInt("substeps", 4, 1, 100));
 
@@ -88,6 +103,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.lidar = sim::LidarOptions::fromConfig(sensors.child("lidar"));
   m.camera = sim::CameraOptions::fromConfig(sensors.child("camera"));
   m.nmpc = planning::NmpcOptions::fromConfig(root.child("planner"), root.child("control"));
+  readMapping(root, m);
   const ConfigNode dds = root.child("dds");
   m.dds.enabled = dds.get<bool>("enabled", true);
   m.dds.domain = static_cast<int>(dds.getInt("domain", 0, 0, 232));
@@ -143,6 +159,12 @@ std::string Mission::describe() const {
      << " m/s; goal [" << goal.position_W.transpose() << "] ±" << goal.tolerance_m << " m; limit " << time_limit_s
      << " s\n";
   os << "  sensor " << sensor << ", map " << map << ", estimator " << estimator << "\n";
+  os << "  planner horizon " << planning::horizonMethodName(nmpc.geometry.horizon.method) << ", prediction "
+     << prediction_s << " s\n";
+  if (map == "observed") {
+    std::istringstream lines(mapping.describe());
+    for (std::string line; std::getline(lines, line);) os << "  " << line << "\n";
+  }
   for (const auto& n : kTaskNames) os << "  task " << tasks.at(n).describe() << "\n";
   return os.str();
 }

@@ -1,12 +1,47 @@
 #include "aerobat/apps/planning_task.hpp"
 
+#include "aerobat/apps/mapping_task.hpp"
+#include "aerobat/sim/camera_rig.hpp"
+
 namespace aerobat::apps {
 
 PlanningTask::PlanningTask(const Mission& mission, Channels& channels)
     : middleware::Task(mission.task("planning")),
       mission_(mission),
       ch_(channels),
-      planner_(mission.airframe, mission.nmpc, mission.seed) {
+      planner_(mission.airframe, mission.nmpc, mission.seed),
+      frontier_search_(mission.nmpc.frontier.search) {
+  frontier_horizon_ = mission.nmpc.geometry.horizon.method != planning::HorizonMethod::kTime;
+  if (mission.prediction_s > 0.0) {
+    const auto sensor = mission.sensor == "stereo" ? mapping::PredictionSensor::kStereo : mapping::PredictionSensor::kLidar;
+    predictor_ = std::make_unique<mapping::MapPredictor>(
+        *mission.world, mission.mapping.predictorOptions(sensor, mission.lidar, mission.camera));
+  }
+}
+
+MapPtr PlanningTask::predictedMap(const EstimateMsg& estimate, core::TimeNs t_now_ns) {
+  if (!predictor_ || map_->grid().empty()) return map_;
+  const bool stereo = predictor_->options().sensor == mapping::PredictionSensor::kStereo;
+  const auto pose_at = [&](double t_s) {
+    const core::TimeNs t_ns = t_now_ns + core::secondsToNs(t_s);
+    EstimatedSensorPose p;
+    if (!tracked_.empty() && t_ns <= tracked_.tEndNs()) {
+      const core::StateVector x = tracked_.stateAt(t_ns);
+      p.p_BinW = x.segment<3>(core::sx::kPos);
+      p.yaw = x[core::sx::kEuler + 2];
+    } else {
+      p = extrapolatePose(estimate, t_ns);
+    }
+    mapping::SensorPose s;
+    s.p_W = stereo ? sim::StereoRig::leftPose(p.p_BinW, p.yaw).p_CinW : p.p_BinW;
+    s.yaw = p.yaw;
+    return s;
+  };
+  const std::vector<mapping::SensorPose> poses =
+      mapping::MapPredictor::samplePoses(pose_at, mission_.prediction_s, predictor_->sensorRateHz());
+  (void)predictor_->predict(map_->grid(), poses, predicted_grid_);
+  return mapping::MapSnapshot::build(predicted_grid_, map_->distanceField().unknownPolicy(), map_->tSampleNs(),
+                                     ++predicted_seq_);
 }
 
 void PlanningTask::step(core::TimeNs t_release_ns) {
@@ -20,7 +55,14 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   req.t_now_ns = t_release_ns;
   req.x_now = est.value.x;
   req.goal_W = mission_.goal.position_W;
-  req.map = map_;
+  const MapPtr planning_map = predictedMap(est.value, t_release_ns);
+  req.map = planning_map;
+  if (planning_map != map_) req.current_grid = &map_->grid();
+  if (frontier_horizon_) {
+    auto frontiers = std::make_shared<mapping::FrontierSet>();
+    frontier_search_.find(map_->grid(), est.value.x.segment<2>(core::sx::kPos), *frontiers);
+    req.frontiers = std::move(frontiers);
+  }
   req.previous = last_.get();
   req.command.policy = in_use_ ? in_use_.get() : nullptr;
   req.command.held_input = mission_.trim.u;
@@ -40,6 +82,7 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   if (result->feasible) rec->trajectory = result->trajectory;
   pending_record_ = std::move(rec);
   if (result->feasible) {
+    tracked_ = result->trajectory;
     pending_policy_ = std::make_shared<const control::TvlqrPolicy>(result->policy);
   } else {
     emitEvent(ch_.planning_events, core::EventKind::kInfeasiblePlan, t_release_ns, "planning",

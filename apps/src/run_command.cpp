@@ -123,6 +123,13 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   for (std::size_t i = 0; i < executor->taskCount(); ++i) s.histograms.push_back(histogramOf(executor->stats(i).execTime()));
   s.setup_report = executor->setupReport();
   summariseLog(telemetry.log(), s);
+  if (mission.map == "observed") {
+    s.observed_map = true;
+    s.map_updates = static_cast<long long>(mapping.updateTimesMs().size());
+    s.map_update_p50_ms = percentile(mapping.updateTimesMs(), 0.5);
+    s.map_update_p99_ms = percentile(mapping.updateTimesMs(), 0.99);
+    telemetry.log().observed_tree = mapping.observedTree();
+  }
   if (log_out) *log_out = std::move(telemetry.log());
   return s;
 }

@@ -10,9 +10,9 @@
 
 #include "aerobat/apps/json_writer.hpp"
 #include "aerobat/apps/report_svg.hpp"
+#include "aerobat/mapping/frontier_search.hpp"
 
 namespace aerobat::apps {
-namespace {
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -22,6 +22,8 @@ double percentile(std::vector<double> v, double q) {
   const auto hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
+
+namespace {
 
 /// Truth sample at or just before t (the logs share the sim's time stamps).
 const TruthSample* truthAt(const std::vector<TruthSample>& truth, core::TimeNs t) {
@@ -100,8 +102,13 @@ void writeEventsJsonl(const std::filesystem::path& p, const FlightLog& log) {
   }
 }
 
-/// The map the planner used, as an OctoMap: occupied cells extruded to the wall height.
+/// map.bt: the observed OcTree itself (map: observed); for a known map, the map the planner
+/// used as an OctoMap, occupied cells extruded to the wall height.
 void writeMapBt(const std::filesystem::path& p, const Mission& mission, const FlightLog& log) {
+  if (log.observed_tree) {
+    if (!log.observed_tree->writeBinary(p)) throw std::runtime_error("cannot write " + p.string());
+    return;
+  }
   const double res = mission.world->resolution();
   octomap::OcTree tree(res);
   const double h = mission.world->wallHeight();
@@ -169,6 +176,24 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
       for (const auto& p : pr.smoothed_path) sm.emplace_back(p.x(), p.y());
       d.rrt_paths.push_back(std::move(rrt));
       d.smoothed_paths.push_back(std::move(sm));
+    }
+  }
+  if (mission.map == "observed" && log.map && !log.map->grid().empty()) {
+    // Observed cells and the frontiers of the final map, searched from the final position.
+    const mapping::OccupancyGrid2D& g = log.map->grid();
+    d.observed.width = g.width();
+    d.observed.height = g.height();
+    d.observed.resolution = g.resolution();
+    d.observed.origin_x = g.origin().x();
+    d.observed.origin_y = g.origin().y();
+    d.observed.cells.reserve(g.cells().size());
+    for (const mapping::CellState c : g.cells()) d.observed.cells.push_back(static_cast<std::uint8_t>(c));
+    const Eigen::Vector2d p_end = log.truth.empty() ? mission.start.position_W.head<2>()
+                                                    : Eigen::Vector2d(log.truth.back().x[0], log.truth.back().x[1]);
+    mapping::FrontierSearch search(mission.mapping.frontier);
+    const mapping::FrontierSet f = search.find(g, p_end);
+    for (const auto& group : f.groups) {
+      for (const auto& c : group.cells) d.frontier_cells.push_back(g.cellCenter(c));
     }
   }
   d.start = mission.start.position_W.head<2>();
@@ -246,6 +271,14 @@ std::string summaryJson(const RunSummary& s) {
       .field("solve_p99_ms", s.solve_p99_ms)
       .field("cycle_p99_ms", s.cycle_p99_ms)
       .endObject();
+  if (s.observed_map) {
+    w.key("mapping")
+        .beginObject()
+        .field("updates", s.map_updates)
+        .field("update_p50_ms", s.map_update_p50_ms)
+        .field("update_p99_ms", s.map_update_p99_ms)
+        .endObject();
+  }
   w.key("tasks").beginObject();
   for (const auto& t : s.tasks) w.key(t.name).raw(middleware::toJson(t));
   w.endObject();

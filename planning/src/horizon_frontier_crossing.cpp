@@ -36,7 +36,9 @@ std::int32_t nearbyGroup(const mapping::OccupancyGrid2D& grid, const FrontierSet
 
 std::optional<FrontierCrossing> findFrontierCrossing(const TimedPath& path, const mapping::OccupancyGrid2D& grid,
                                                      const FrontierSet& frontiers,
-                                                     const FrontierHorizonOptions& options) {
+                                                     const FrontierHorizonOptions& options,
+                                                     const CrossingFilter& accept) {
+  const auto ok = [&](const FrontierCrossing& x) { return !accept || accept(x); };
   if (path.empty() || grid.empty() || frontiers.width != grid.width() || frontiers.height != grid.height()) {
     return std::nullopt;
   }
@@ -64,14 +66,21 @@ std::optional<FrontierCrossing> findFrontierCrossing(const TimedPath& path, cons
     }
     const std::int32_t g = frontiers.groupAt(c);
     if (g != FrontierSet::kNoGroup) {
-      return FrontierCrossing{g, i, samples[i].t_s, samples[i].s_m, false};
+      const FrontierCrossing x{g, i, samples[i].t_s, samples[i].s_m, false};
+      if (ok(x)) return x;
+      if (st != CellState::kUnknown) {
+        last_known = i;
+        have_known = true;
+      }
+      continue;
     }
     if (st == CellState::kUnknown) {
       if (same_cell) continue;  // still in the same unknown cell: already looked around it
       const std::int32_t near = nearbyGroup(grid, frontiers, p, options.unknown_group_radius_m);
       if (near != FrontierSet::kNoGroup) {
         const std::size_t k = have_known ? last_known : i;
-        return FrontierCrossing{near, k, samples[k].t_s, samples[k].s_m, true};
+        const FrontierCrossing x{near, k, samples[k].t_s, samples[k].s_m, true};
+        if (ok(x)) return x;
       }
       continue;  // a sensing gap (no frontier group around it)
     }

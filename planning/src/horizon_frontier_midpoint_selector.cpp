@@ -11,7 +11,14 @@ HorizonPoint FrontierMidpointSelector::select(const TimedPath& path, const Horiz
   const mapping::OccupancyGrid2D* grid = currentGrid(context);
   if (grid == nullptr || grid->empty() || path.empty()) return time_.select(path, context);
   const mapping::FrontierSet& frontiers = frontiersFor(context, *grid, search_, own_);
-  const std::optional<FrontierCrossing> x = findFrontierCrossing(path, *grid, frontiers, options_);
+  const Eigen::Vector2d p0 = context.p_vehicle_W.head<2>();
+  const auto ahead = [&](const FrontierCrossing& c) {
+    const Eigen::Vector2d d = path.positionAt(c.t_s).head<2>() - p0;
+    if (d.norm() < 1e-6) return false;
+    const Eigen::Vector2d mean = frontiers.groups[static_cast<std::size_t>(c.group)].mean_W;
+    return (mean - p0).dot(d.normalized()) >= options_.min_midpoint_ahead_m;
+  };
+  const std::optional<FrontierCrossing> x = findFrontierCrossing(path, *grid, frontiers, options_, ahead);
   if (!x) return time_.select(path, context);  // Algorithm 3: no intersection → time horizon
 
   const mapping::FrontierGroup& g = frontiers.groups[static_cast<std::size_t>(x->group)];

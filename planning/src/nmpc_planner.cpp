@@ -31,6 +31,24 @@ TranscriptionOptions bandedTranscription(const NmpcOptions& o, double radius_m) 
   return t;
 }
 
+double pathLength(const std::vector<Eigen::Vector3d>& w) {
+  double l = 0.0;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) l += (w[i + 1] - w[i]).norm();
+  return l;
+}
+
+/// Best of N: solved beats approximate beats unusable; among solved the shorter path, among
+/// approximate the one ending closer to the goal.
+bool betterPath(const RrtResult& a, const RrtResult& b) {
+  if (a.usable() != b.usable()) return a.usable();
+  if (!a.usable()) return false;
+  const bool a_solved = a.status == RrtStatus::kSolved;
+  const bool b_solved = b.status == RrtStatus::kSolved;
+  if (a_solved != b_solved) return a_solved;
+  if (!a_solved) return a.stats.goal_distance_m < b.stats.goal_distance_m;
+  return pathLength(a.waypoints) < pathLength(b.waypoints);
+}
+
 }  // namespace
 
 NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core::ConfigNode& control) {
@@ -42,6 +60,7 @@ NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core:
   o.latency_s = planner.getNumber("latency_s", d.latency_s, 0.0, 10.0);
   o.reuse_rrt_path = planner.get<bool>("reuse_rrt_path", d.reuse_rrt_path);
   o.altitude_band = planner.get<bool>("altitude_band", d.altitude_band);
+  o.rrt_attempts = static_cast<int>(planner.getInt("rrt_attempts", d.rrt_attempts, 1, 64));
   return o;
 }
 
@@ -49,7 +68,7 @@ std::string NmpcOptions::describe() const {
   std::ostringstream os;
   os << geometry.describe() << transcription.describe() << tvlqr.describe() << "nmpc: latency " << latency_s
      << " s, control period " << control_period_s << " s, RRT path reuse " << (reuse_rrt_path ? "on" : "off")
-     << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
+     << ", RRT attempts " << rrt_attempts << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
   return os.str();
 }
 
@@ -176,7 +195,11 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
     if (grad.norm() < 1e-9) break;
     p_rrt.head<2>() += (rrt_.requiredClearance(field) - d + kClearanceMargin_m) * grad.normalized();
   }
-  const RrtResult rrt = rrt_.plan(p_rrt, request.goal_W, field);
+  RrtResult rrt = rrt_.plan(p_rrt, request.goal_W, field);
+  for (int k = 1; k < options_.rrt_attempts; ++k) {
+    RrtResult other = rrt_.plan(p_rrt, request.goal_W, field);
+    if (betterPath(other, rrt)) rrt = std::move(other);
+  }
   res.rrt_status = rrt.status;
   res.rrt_path = rrt.waypoints;
   if (!rrt.usable()) return std::string("rrt: ") + rrtStatusName(rrt.status);

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "aerobat/control/tvlqr_policy.hpp"
+#include "aerobat/mapping/mapping_options.hpp"
 #include "aerobat/middleware/task_config.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
 #include "aerobat/sim/airframe.hpp"
@@ -71,6 +72,11 @@ struct Mission {
   sim::CameraOptions camera;
   /// planner: and control: blocks (RRT, smoothing, horizon, transcription, TVLQR weights).
   planning::NmpcOptions nmpc;
+  /// mapping: block (OctoMap, stereo reconstruction, frontier search; used with map: observed).
+  mapping::MappingOptions mapping;
+  /// planner.prediction_s: perfect map prediction horizon (thesis §6.4.2), s; 0 = none.
+  /// Default 0, except 0.1 s for horizon frontier_prediction (it plans on a predicted map).
+  double prediction_s = 0.0;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
 

@@ -8,11 +8,24 @@
 /// The start state is predicted by the task's deadline (NmpcOptions::latency_s): that is when
 /// the result becomes visible in lockstep and at the latest in real time, so both executors
 /// hand the controller a plan that starts where the vehicle will be.
+///
+/// Observed maps (thesis ch. 6): with a frontier horizon (planner.horizon frontier_midpoint /
+/// frontier_prediction) the task runs the frontier search (Algorithm 2) once per cycle on the
+/// current snapshot from the vehicle's estimated position and hands the groups to the
+/// selector. With planner.prediction_s > 0 (any horizon method) it builds the perfect map
+/// prediction of §6.4.2: the sensor simulated forward by prediction_s along the trajectory
+/// being tracked (or, before the first plan, straight ahead at the estimated velocity) against
+/// the *true world*, merged into a copy of the current grid; the RRT, the time horizon and the
+/// transcription then use the predicted map, the frontier selectors the current map's
+/// frontiers (§6.4.3). Holding the true world in the planning task exists only for this
+/// experiment (the thesis' stand-in for a learned map predictor); nothing else here reads it.
 
 #include <memory>
 
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/mission.hpp"
+#include "aerobat/mapping/frontier_search.hpp"
+#include "aerobat/mapping/map_predictor.hpp"
 #include "aerobat/middleware/task.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
 
@@ -34,6 +47,16 @@ class PlanningTask final : public middleware::Task {
   std::shared_ptr<const PlanRecord> pending_record_;
   PolicyPtr pending_policy_;
   std::uint64_t cycle_ = 0;
+
+  // Observed-map additions (thesis §6.3–6.4).
+  /// The planning map for this cycle: the current snapshot or its prediction.
+  [[nodiscard]] MapPtr predictedMap(const EstimateMsg& estimate, core::TimeNs t_now_ns);
+  bool frontier_horizon_ = false;
+  mapping::FrontierSearch frontier_search_;
+  std::unique_ptr<mapping::MapPredictor> predictor_;  ///< only when prediction_s > 0
+  mapping::OccupancyGrid2D predicted_grid_;
+  core::Trajectory tracked_;  ///< trajectory of the newest feasible plan (empty before it)
+  std::uint64_t predicted_seq_ = 0;
 };
 
 }  // namespace aerobat::apps

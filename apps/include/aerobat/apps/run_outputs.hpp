@@ -30,6 +30,10 @@ struct RunSummary {
   double final_position_error_m = 0.0;
   long long solves = 0, feasible = 0;
   double solve_p50_ms = 0.0, solve_p99_ms = 0.0, cycle_p99_ms = 0.0;
+  /// Observed-map updates (map: observed): count and wall time per update, ms.
+  bool observed_map = false;
+  long long map_updates = 0;
+  double map_update_p50_ms = 0.0, map_update_p99_ms = 0.0;
   std::vector<middleware::TaskStatsSnapshot> tasks;
   std::vector<TimingHistogram> histograms;  ///< parallel to tasks
   std::vector<std::string> setup_report;
@@ -37,6 +41,9 @@ struct RunSummary {
   std::uint64_t dropped_logs = 0;
   Eigen::Vector3d collision_p_W = Eigen::Vector3d::Zero();
 };
+
+/// Percentile q in [0, 1] of `v` (linear interpolation; 0 for an empty vector).
+[[nodiscard]] double percentile(std::vector<double> v, double q);
 
 /// Fill the estimation and planner figures of `s` from the flight log.
 void summariseLog(const FlightLog& log, RunSummary& s);

@@ -11,6 +11,7 @@
 
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/mission.hpp"
+#include "aerobat/mapping/octomap_mapper.hpp"
 #include "aerobat/middleware/deadline_monitor.hpp"
 #include "aerobat/middleware/executor.hpp"
 #include "aerobat/middleware/task.hpp"
@@ -25,6 +26,8 @@ struct FlightLog {
   std::vector<PlanPtr> plans;
   std::vector<core::Event> events;
   MapPtr map;
+  /// The observed OcTree at the end of the run (map: observed; set by the run command).
+  std::shared_ptr<const mapping::OctomapMapper> observed_tree;
   std::uint64_t dropped_logs = 0;  ///< log records rejected by full queues
 };
 

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "aerobat/mapping/frontier_search.hpp"
@@ -31,10 +32,14 @@ struct FrontierCrossing {
 /// First frontier crossing of `path` in `grid` (the current map) with its frontiers
 /// (computed on the same grid: same size), skipping the first options.min_crossing_arc_m.
 /// Nothing when the path never enters a frontier cell or unknown space next to a group.
+/// `accept` (optional) vets each candidate crossing; a rejected one is passed over and the
+/// walk goes on (e.g. a group whose midpoint lies behind the vehicle).
+using CrossingFilter = std::function<bool(const FrontierCrossing&)>;
 [[nodiscard]] std::optional<FrontierCrossing> findFrontierCrossing(const TimedPath& path,
                                                                    const mapping::OccupancyGrid2D& grid,
                                                                    const mapping::FrontierSet& frontiers,
-                                                                   const FrontierHorizonOptions& options);
+                                                                   const FrontierHorizonOptions& options,
+                                                                   const CrossingFilter& accept = {});
 
 /// The current map of a context: current_grid, else the grid of map, else null.
 [[nodiscard]] const mapping::OccupancyGrid2D* currentGrid(const HorizonContext& context) noexcept;

@@ -20,6 +20,11 @@ struct FrontierHorizonOptions {
   /// has a cell within this distance of the entry; with none, it is a sensing gap and the
   /// walk goes on (thesis §6.3: small groups are gaps, not frontiers).
   double unknown_group_radius_m = 0.3;
+  /// Frontier midpoint only: a crossed group whose mean lies less than this far ahead of the
+  /// vehicle (projected on the direction from the vehicle to the crossing) is passed over. The
+  /// sensor's field of view leaves frontier groups beside and behind the vehicle (the edges of
+  /// the first scans' fan); their mean as a horizon point would turn the vehicle around.
+  double min_midpoint_ahead_m = 1.0;
 };
 
 }  // namespace aerobat::planning

@@ -33,6 +33,13 @@
 /// clearance is moved out along the gradient for the RRT (the real start is kept as the
 /// path's first point), so a vehicle that drifted near a wall still gets a plan.
 ///
+/// Best of N (rrt_attempts > 1): an RRT is a random first solution, not a short one. In a
+/// known map every solution follows the corridors, but in an observed map where unknown space
+/// counts as free the tree leaves the known pocket through whichever frontier it samples
+/// first — backwards through the unseen space behind the start, or into a dead-end side
+/// branch — and the fast path then keeps that choice. Growing N trees and keeping the shortest
+/// solved path (then the approximate one closest to the goal) picks the exit that leads on.
+///
 /// Determinism: the RRT draws from its own stream of the run seed; with rrt_time_cap_ms = 0
 /// and max_solve_ms = 0 the same sequence of requests to planners built with the same seed
 /// gives bit-identical results (the per-phase timings aside).
@@ -73,6 +80,9 @@ struct NmpcOptions {
   FrontierHorizonOptions frontier;     ///< frontier horizon selectors (set by the caller; not read here)
   double latency_s = 0.02;        ///< planner.latency_s: start-state prediction (thesis §4.1: 0.02 s)
   bool reuse_rrt_path = true;     ///< planner.reuse_rrt_path: the RRT fast path above
+  /// planner.rrt_attempts: RRTs grown when a new path is needed; the shortest solved one is
+  /// kept (best of N, see findPath). 1 = the thesis' single RRT.
+  int rrt_attempts = 1;
   bool altitude_band = false;     ///< planner.altitude_band: keep the trajectory in [z_min_m, z_max_m] too
   double goal_tolerance_m = 0.5;  ///< the path's end counts as the goal within this (mission goal)
   double control_period_s = 0.01;  ///< control task period (its rate), for the start prediction
