@@ -57,8 +57,15 @@ void readMapping(const ConfigNode& root, Mission& m) {
   const bool frontier_prediction = m.nmpc.geometry.horizon.method == planning::HorizonMethod::kFrontierPrediction;
   m.prediction_s = planner.getNumber("prediction_s", frontier_prediction ? 0.1 : 0.0, 0.0, 2.0);
   // Unknown space counts as free for the RRT: a single tree picks its exit from the known
-  // pocket at random (NmpcPlanner, best of N). Every horizon method gets the same planner.
-  if (m.map == "observed" && !planner.has("rrt_attempts")) m.nmpc.rrt_attempts = 4;
+  // pocket at random, and the fast path then keeps it (NmpcPlanner, best of N). For an
+  // observed map the planner regrows the RRT every cycle as the thesis does, best of 8 with
+  // unknown stretches weighted 2x, unless the mission says otherwise. Every horizon method
+  // gets the same planner.
+  if (m.map == "observed") {
+    if (!planner.has("rrt_attempts")) m.nmpc.rrt_attempts = 8;
+    if (!planner.has("rrt_unknown_weight")) m.nmpc.rrt_unknown_weight = 2.0;
+    if (!planner.has("reuse_rrt_path")) m.nmpc.reuse_rrt_path = false;
+  }
   if (m.prediction_s > 0.0 && m.map != "observed") {
     planner.fail("prediction_s", "map prediction needs map: observed (got map: " + m.map + ")");
   }

@@ -31,22 +31,37 @@ TranscriptionOptions bandedTranscription(const NmpcOptions& o, double radius_m) 
   return t;
 }
 
-double pathLength(const std::vector<Eigen::Vector3d>& w) {
-  double l = 0.0;
-  for (std::size_t i = 0; i + 1 < w.size(); ++i) l += (w[i + 1] - w[i]).norm();
-  return l;
+/// Length of a waypoint path, m, with the stretches over unknown cells of `grid` weighted by
+/// `unknown_weight` (sampled every cell).
+double pathCost(const std::vector<Eigen::Vector3d>& w, const mapping::OccupancyGrid2D& grid, double unknown_weight) {
+  double cost = 0.0;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+    const Eigen::Vector3d d = w[i + 1] - w[i];
+    const double len = d.norm();
+    if (unknown_weight == 1.0 || grid.empty()) {
+      cost += len;
+      continue;
+    }
+    const int n = std::max(1, static_cast<int>(std::ceil(len / grid.resolution())));
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d p = w[i] + d * ((k + 0.5) / n);
+      const bool unknown = grid.at(grid.worldToCell(p.head<2>())) == mapping::CellState::kUnknown;
+      cost += (unknown ? unknown_weight : 1.0) * len / n;
+    }
+  }
+  return cost;
 }
 
-/// Best of N: solved beats approximate beats unusable; among solved the shorter path, among
-/// approximate the one ending closer to the goal.
-bool betterPath(const RrtResult& a, const RrtResult& b) {
+/// Best of N: solved beats approximate beats unusable; among solved the cheaper path (see
+/// pathCost), among approximate the one ending closer to the goal.
+bool betterPath(const RrtResult& a, const RrtResult& b, const mapping::OccupancyGrid2D& grid, double unknown_weight) {
   if (a.usable() != b.usable()) return a.usable();
   if (!a.usable()) return false;
   const bool a_solved = a.status == RrtStatus::kSolved;
   const bool b_solved = b.status == RrtStatus::kSolved;
   if (a_solved != b_solved) return a_solved;
   if (!a_solved) return a.stats.goal_distance_m < b.stats.goal_distance_m;
-  return pathLength(a.waypoints) < pathLength(b.waypoints);
+  return pathCost(a.waypoints, grid, unknown_weight) < pathCost(b.waypoints, grid, unknown_weight);
 }
 
 }  // namespace
@@ -61,6 +76,7 @@ NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core:
   o.reuse_rrt_path = planner.get<bool>("reuse_rrt_path", d.reuse_rrt_path);
   o.altitude_band = planner.get<bool>("altitude_band", d.altitude_band);
   o.rrt_attempts = static_cast<int>(planner.getInt("rrt_attempts", d.rrt_attempts, 1, 64));
+  o.rrt_unknown_weight = planner.getNumber("rrt_unknown_weight", d.rrt_unknown_weight, 1.0, 100.0);
   return o;
 }
 
@@ -68,7 +84,7 @@ std::string NmpcOptions::describe() const {
   std::ostringstream os;
   os << geometry.describe() << transcription.describe() << tvlqr.describe() << "nmpc: latency " << latency_s
      << " s, control period " << control_period_s << " s, RRT path reuse " << (reuse_rrt_path ? "on" : "off")
-     << ", RRT attempts " << rrt_attempts << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
+     << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
   return os.str();
 }
 
@@ -198,7 +214,7 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
   RrtResult rrt = rrt_.plan(p_rrt, request.goal_W, field);
   for (int k = 1; k < options_.rrt_attempts; ++k) {
     RrtResult other = rrt_.plan(p_rrt, request.goal_W, field);
-    if (betterPath(other, rrt)) rrt = std::move(other);
+    if (betterPath(other, rrt, request.map->grid(), options_.rrt_unknown_weight)) rrt = std::move(other);
   }
   res.rrt_status = rrt.status;
   res.rrt_path = rrt.waypoints;
@@ -277,8 +293,21 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   problem.u_guess = trimAt(res.horizon.v_W.norm()).u;
   problem.field = &request.map->distanceField();
   const int n = transcription_.options().knots;
-  problem.guide_duration_s = res.horizon.t_s;
-  for (int k = 0; k <= n; ++k) problem.guide_p_W.push_back(path.positionAt(res.horizon.t_s * k / n));
+  // Cold-start guide: the path up to the horizon's time on it. A frontier midpoint lies off the
+  // path (the mean of the frontier the path crosses): the guide continues in a straight line
+  // from the crossing to it, at the path's speed there, and the duration grows to match.
+  const Eigen::Vector3d p_on_path = path.positionAt(res.horizon.t_s);
+  const double off_path_m = (res.horizon.p_W - p_on_path).norm();
+  const double v_cross = std::max(res.horizon.v_W.norm(), options_.geometry.speed.v_min_mps);
+  const double t_extra = res.horizon.rule == HorizonRule::kFrontierMidpoint ? off_path_m / v_cross : 0.0;
+  const double t_guide = res.horizon.t_s + t_extra;
+  problem.guide_duration_s = t_guide;
+  for (int k = 0; k <= n; ++k) {
+    const double tau = t_guide * k / n;
+    problem.guide_p_W.push_back(tau <= res.horizon.t_s
+                                    ? path.positionAt(tau)
+                                    : Eigen::Vector3d(p_on_path + (res.horizon.p_W - p_on_path) * ((tau - res.horizon.t_s) / t_extra)));
+  }
   TranscriptionResult tr = transcription_.solve(problem, warm);
   problem.field = nullptr;  // the result does not keep the map alive
   res.transcription = tr.stats;

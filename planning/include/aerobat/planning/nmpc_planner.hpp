@@ -39,6 +39,9 @@
 /// first — backwards through the unseen space behind the start, or into a dead-end side
 /// branch — and the fast path then keeps that choice. Growing N trees and keeping the shortest
 /// solved path (then the approximate one closest to the goal) picks the exit that leads on.
+/// Through unknown space every exit looks about as short (straight lines through unseen
+/// rock), so the comparison weights the unknown stretches (rrt_unknown_weight): of two ways
+/// on, the one that runs longer through space already seen free wins.
 ///
 /// Determinism: the RRT draws from its own stream of the run seed; with rrt_time_cap_ms = 0
 /// and max_solve_ms = 0 the same sequence of requests to planners built with the same seed
@@ -83,6 +86,9 @@ struct NmpcOptions {
   /// planner.rrt_attempts: RRTs grown when a new path is needed; the shortest solved one is
   /// kept (best of N, see findPath). 1 = the thesis' single RRT.
   int rrt_attempts = 1;
+  /// planner.rrt_unknown_weight: in the best-of-N comparison, a metre of path over unknown
+  /// cells counts this many metres (1 = plain length).
+  double rrt_unknown_weight = 1.0;
   bool altitude_band = false;     ///< planner.altitude_band: keep the trajectory in [z_min_m, z_max_m] too
   double goal_tolerance_m = 0.5;  ///< the path's end counts as the goal within this (mission goal)
   double control_period_s = 0.01;  ///< control task period (its rate), for the start prediction
