@@ -181,9 +181,10 @@ std::string renderReportSvg(const ReportData& d) {
   }
   os << "<rect x=\"" << fmt(f.left) << "\" y=\"" << fmt(f.top) << "\" width=\"" << fmt(map_w) << "\" height=\""
      << fmt(map_h) << "\" fill=\"#fbfbf7\" stroke=\"#999\"/>\n";
+  // True walls first: observed occupied cells lie on them and must stay visible.
+  drawGrid(os, d.true_walls, f, 2, "#3a3a3a");
   drawGrid(os, d.observed, f, 1, "#dcefd9");
   drawGrid(os, d.observed, f, 2, "#e39a6b");
-  drawGrid(os, d.true_walls, f, 2, "#3a3a3a");
   if (!d.frontier_cells.empty()) {
     os << "<g fill=\"#c000c0\">";
     for (const auto& p : d.frontier_cells) {
