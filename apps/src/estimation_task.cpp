@@ -1,16 +1,56 @@
 #include "aerobat/apps/estimation_task.hpp"
 
+#include <string>
+
 #include "aerobat/estimation/imu_dead_reckoning.hpp"
+#include "aerobat/estimation/s_ukf_lg.hpp"
 
 namespace aerobat::apps {
 
 EstimationTask::EstimationTask(const Mission& mission, Channels& channels)
     : middleware::Task(mission.task("estimation")), mission_(mission), ch_(channels) {
   if (mission.estimator == "imu") estimator_ = std::make_unique<estimation::ImuDeadReckoning>();
+  if (mission.estimator == "ukf") estimator_ = std::make_unique<estimation::SUkfLg>(mission.estimation);
+}
+
+void EstimationTask::feedSensors(core::TimeNs t_release_ns) {
+  // Time order; at equal times the IMU sample first (the filter waits for it anyway).
+  while (true) {
+    core::ImuSample* s = ch_.imu.front();
+    FramePtr* f = ch_.frames_to_estimation.front();
+    if (!s && !f) return;
+    const bool imu_first = s && (!f || !*f || s->header.t_sample_ns <= (*f)->header.t_sample_ns);
+    if (imu_first) {
+      estimator_->addImu(*s);
+      ch_.imu.pop();
+    } else {
+      if (*f) estimator_->addFrame(**f);
+      ch_.frames_to_estimation.pop();
+    }
+    if (estimator_->status().health == estimation::EstimatorHealth::kDiverged) {
+      handleDivergence(t_release_ns);
+    }
+  }
+}
+
+void EstimationTask::handleDivergence(core::TimeNs t_release_ns) {
+  const estimation::EstimatorStatus st = estimator_->status();
+  ++divergences_;
+  // The last healthy estimate (current() while diverged), not the truth; zero variances make
+  // reset() take the configured initial covariance (estimation.initial_*_sigma).
+  estimation::NavState restart = estimator_->current();
+  restart.cov_diag.setZero();
+  estimator_->reset(restart);
+  // Fits core::Event's 95 characters with the longest reason.
+  const std::string detail =
+      std::string("diverged (") + estimation::reasonName(st.reason) + "); restarted from last healthy estimate";
+  emitEvent(ch_.estimation_events, core::EventKind::kEstimatorReset,
+            st.t_diverged_ns != 0 ? st.t_diverged_ns : t_release_ns, "estimation", detail,
+            static_cast<double>(divergences_), cycle_);
 }
 
 void EstimationTask::step(core::TimeNs t_release_ns) {
-  (void)t_release_ns;
+  ++cycle_;
   const auto truth = ch_.truth_to_estimation.read();
   if (truth.generation == 0) return;  // the sim has not produced anything yet
   const TruthSample& t = truth.value;
@@ -18,18 +58,18 @@ void EstimationTask::step(core::TimeNs t_release_ns) {
     pending_.x = t.x;
     pending_.header.t_sample_ns = t.header.t_sample_ns;
     while (ch_.imu.tryPop()) {
-    }  // the pass-through does not use the IMU
+    }  // the pass-through uses no sensor
+    while (ch_.frames_to_estimation.tryPop()) {
+    }
   } else {
     if (!initialised_) {
       // Like the thesis, the filter starts from the known initial state.
       estimator_->reset(estimation::navStateFrom(t.x, t.header.t_sample_ns));
       initialised_ = true;
     }
-    while (auto* s = ch_.imu.front()) {
-      estimator_->addImu(*s);
-      ch_.imu.pop();
-    }
-    const estimation::NavState nav = estimator_->current();
+    feedSensors(t_release_ns);
+    // Propagated to the release (held past the newest sample if the sim's is not in yet).
+    const estimation::NavState nav = estimator_->stateAt(t_release_ns);
     pending_.x = t.x;  // actuator entries: servo feedback
     estimation::writeNavState(nav, pending_.x);
     pending_.cov_diag = nav.cov_diag;

@@ -9,13 +9,23 @@ namespace aerobat::apps {
 using core::ConfigError;
 using core::ConfigNode;
 
-middleware::TaskConfig defaultTaskConfig(const std::string& name) {
+namespace {
+/// Default estimation deadline for `estimator: ukf`, ms (see defaultTaskConfig).
+constexpr double kUkfEstimationDeadlineMs = 10.0;
+}  // namespace
+
+middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator) {
   // Placement on 2 cores: CPU 0 runs the 100 Hz loop (sim, estimation, control); CPU 1 the
   // heavy, slower work (mapping, planning). Monitor and telemetry float. Priorities only take
   // effect where SCHED_FIFO is permitted.
   using middleware::TaskConfig;
   if (name == "sim") return TaskConfig::make(name, 100.0, 10.0, 90, 0);
-  if (name == "estimation") return TaskConfig::make(name, 100.0, 5.0, 70, 0);
+  if (name == "estimation") {
+    // S-UKF-LG runs its image front end and MSCKF update in the cycle a frame arrives (every
+    // third or fourth cycle): its p99 exceeds 5 ms on this machine (README, estimation), so the
+    // default deadline is the whole period. The baselines are microseconds.
+    return TaskConfig::make(name, 100.0, estimator == "ukf" ? kUkfEstimationDeadlineMs : 5.0, 70, 0);
+  }
   if (name == "mapping") return TaskConfig::make(name, 20.0, 50.0, 50, 1);
   if (name == "planning") return TaskConfig::make(name, 5.0, 200.0, 40, 1);
   if (name == "control") return TaskConfig::make(name, 100.0, 5.0, 80, 0);
@@ -29,7 +39,7 @@ namespace {
 void readTasks(const ConfigNode& root, Mission& m) {
   const ConfigNode tasks = root.child("tasks");
   for (const auto& name : kTaskNames) {
-    m.tasks.emplace(name, middleware::TaskConfig::fromConfig(tasks, name, defaultTaskConfig(name)));
+    m.tasks.emplace(name, middleware::TaskConfig::fromConfig(tasks, name, defaultTaskConfig(name, m.estimator)));
   }
 }
 
@@ -80,7 +90,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.time_limit_s = root.getNumber("time_limit_s", 60.0, 0.1, 3600.0);
   m.sensor = root.getEnum("sensor", "lidar", {"lidar", "stereo"});
   m.map = root.getEnum("map", "known", {"known"});
-  m.estimator = root.getEnum("estimator", "truth", {"truth", "imu"});
+  m.estimator = root.getEnum("estimator", "truth", {"truth", "imu", "ukf"});
   m.sim_substeps = static_cast<int>(root.child("sim").getInt("substeps", 4, 1, 100));
 
   const ConfigNode sensors = root.child("sensors");
@@ -88,6 +98,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.lidar = sim::LidarOptions::fromConfig(sensors.child("lidar"));
   m.camera = sim::CameraOptions::fromConfig(sensors.child("camera"));
   m.nmpc = planning::NmpcOptions::fromConfig(root.child("planner"), root.child("control"));
+  m.estimation = estimation::EstimatorOptions::fromConfig(root.child("estimation"));
   const ConfigNode dds = root.child("dds");
   m.dds.enabled = dds.get<bool>("enabled", true);
   m.dds.domain = static_cast<int>(dds.getInt("domain", 0, 0, 232));
@@ -143,6 +154,7 @@ std::string Mission::describe() const {
      << " m/s; goal [" << goal.position_W.transpose() << "] ±" << goal.tolerance_m << " m; limit " << time_limit_s
      << " s\n";
   os << "  sensor " << sensor << ", map " << map << ", estimator " << estimator << "\n";
+  if (estimator == "ukf") os << "  " << estimation.describe() << "\n";
   for (const auto& n : kTaskNames) os << "  task " << tasks.at(n).describe() << "\n";
   return os.str();
 }

@@ -127,10 +127,14 @@ void drawTimings(std::ostringstream& os, const std::vector<TaskTiming>& tasks, d
   os << "\n";
 }
 
-void drawErrorPlot(std::ostringstream& os, const std::vector<std::pair<double, double>>& err, double left,
-                   double top, double width, double height) {
+/// Position error over time and, when the estimator reports one, its 3 sigma bound.
+void drawErrorPlot(std::ostringstream& os, const ReportData& d, double left, double top, double width,
+                   double height) {
+  const auto& err = d.position_error;
+  const auto& sig = d.position_3sigma_m;
   os << "<text x=\"" << fmt(left) << "\" y=\"" << fmt(top - 8)
-     << "\" font-size=\"13\" font-weight=\"bold\">Estimation position error</text>\n";
+     << "\" font-size=\"13\" font-weight=\"bold\">Estimation position error (" << escapeXml(d.estimator)
+     << ")</text>\n";
   os << "<rect x=\"" << fmt(left) << "\" y=\"" << fmt(top) << "\" width=\"" << fmt(width) << "\" height=\""
      << fmt(height) << "\" fill=\"#f4f4f4\"/>\n";
   if (err.empty()) {
@@ -138,17 +142,33 @@ void drawErrorPlot(std::ostringstream& os, const std::vector<std::pair<double, d
        << "\" font-size=\"11\" fill=\"#555\">estimator: truth (no error to show)</text>\n";
     return;
   }
+  const bool with_sigma = sig.size() == err.size();
   const double t_max = std::max(err.back().first, 1e-3);
   double e_max = 0.05;
   for (const auto& p : err) e_max = std::max(e_max, p.second);
-  os << "<polyline fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\" points=\"";
-  for (const auto& [t, e] : err) {
-    os << fmt(left + t / t_max * width, 1) << "," << fmt(top + height - e / e_max * height, 1) << " ";
+  // The bound may run far above the error (e.g. after the features leave the view): the axis
+  // follows the error, up to twice its peak, and the bound is clipped to it.
+  if (with_sigma) {
+    double s_max = 0.0;
+    for (double v : sig) s_max = std::max(s_max, v);
+    e_max = std::max(e_max, std::min(s_max, 2.0 * e_max));
   }
-  os << "\"/>\n";
+  const auto series = [&](auto value_at, const std::string& stroke, const std::string& extra) {
+    os << "<polyline fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"1.5\" " << extra << " points=\"";
+    for (std::size_t i = 0; i < err.size(); ++i) {
+      const double v = std::min(value_at(i), e_max);
+      os << fmt(left + err[i].first / t_max * width, 1) << "," << fmt(top + height - v / e_max * height, 1) << " ";
+    }
+    os << "\"/>\n";
+  };
+  if (with_sigma) series([&](std::size_t i) { return sig[i]; }, "#555555", "stroke-dasharray=\"5 3\"");
+  series([&](std::size_t i) { return err[i].second; }, "#d62728", "");
   os << "<text x=\"" << fmt(left + 4) << "\" y=\"" << fmt(top + 12) << "\" font-size=\"9\">" << fmt(e_max, 2)
      << " m</text><text x=\"" << fmt(left + width - 40) << "\" y=\"" << fmt(top + height + 12)
      << "\" font-size=\"9\">" << fmt(t_max, 1) << " s</text>\n";
+  os << "<text x=\"" << fmt(left + width - 230) << "\" y=\"" << fmt(top + 12)
+     << "\" font-size=\"9\"><tspan fill=\"#d62728\">|position error|</tspan>"
+     << (with_sigma ? "  <tspan fill=\"#555555\">- - 3 sqrt(trace P_pos)</tspan>" : "  (no covariance)") << "</text>\n";
 }
 
 }  // namespace
@@ -168,7 +188,8 @@ std::string renderReportSvg(const ReportData& d) {
   const double side_left = f.left + map_w + 30, side_w = 520;
   const double timings_h = 54.0 * static_cast<double>(d.tasks.size()) + 40;
   const double width = side_left + side_w + 20;
-  const double height = std::max(f.top + map_h + 30, f.top + timings_h + 200);
+  const double error_top = f.top + 130 + timings_h + 30, error_h = 110;
+  const double height = std::max(f.top + map_h + 30, error_top + error_h + 24);
 
   std::ostringstream os;
   os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(width, 0) << "\" height=\"" << fmt(height, 0)
@@ -211,7 +232,7 @@ std::string renderReportSvg(const ReportData& d) {
      << fmt(f.left + 12) << "\" y=\"" << fmt(f.top + map_h - 18) << "\" font-size=\"10\">5 m</text>\n";
   drawLegend(os, side_left, f.top + 4);
   drawTimings(os, d.tasks, side_left, f.top + 130, side_w);
-  drawErrorPlot(os, d.position_error, side_left, f.top + 130 + timings_h + 30, side_w, 110);
+  drawErrorPlot(os, d, side_left, error_top, side_w, error_h);
   os << "</svg>\n";
   return os.str();
 }

@@ -14,6 +14,8 @@
 #include "aerobat/middleware/deadline_monitor.hpp"
 #include "aerobat/middleware/make_executor.hpp"
 
+#include <opencv2/core/utility.hpp>
+
 namespace aerobat::apps {
 namespace {
 
@@ -74,6 +76,11 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
     lockstep_copy.nmpc.transcription.max_solve_ms = 0.0;
   }
   const Mission& mission = args.clock == "lockstep" ? lockstep_copy : mission_in;
+  // OpenCV's parallel_for_ pool (KLT in the estimator's front end, StereoBM in mapping) would
+  // spread each call over worker threads the runtime does not own: unpinned, not SCHED_FIFO,
+  // landing on the core of the 100 Hz loop. Image work runs sequentially in the calling task's
+  // thread instead (process-wide; bench_estimation measures both settings).
+  cv::setNumThreads(0);
   auto executor = middleware::makeExecutor(args.clock);
   auto channels = std::make_unique<Channels>();
   SimTask sim(mission, *channels, [&executor] { executor->requestStop(); });
@@ -122,6 +129,9 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   s.tasks = executor->snapshots();
   for (std::size_t i = 0; i < executor->taskCount(); ++i) s.histograms.push_back(histogramOf(executor->stats(i).execTime()));
   s.setup_report = executor->setupReport();
+  s.estimator = mission.estimator;
+  s.divergences = estimation.divergences();
+  s.frames_dropped = channels->frames_to_estimation.rejectedPushes();
   summariseLog(telemetry.log(), s);
   if (log_out) *log_out = std::move(telemetry.log());
   return s;

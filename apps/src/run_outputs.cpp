@@ -45,7 +45,12 @@ void writeTrajectoryCsv(const std::filesystem::path& p, const FlightLog& log) {
   f << "t";
   for (const char* n : kState) f << ",true_" << n;
   for (const char* n : kState) f << ",est_" << n;
-  f << ",u_a,u_e,u_r,u_t\n";
+  // Standard deviations of the estimate (sqrt of the published covariance diagonal): attitude
+  // as a world-frame rotation error (rad), velocity in W (m/s), position (m); 0 when the
+  // estimator keeps no covariance (truth, imu).
+  static const char* kSigma[] = {"att_x", "att_y", "att_z", "vel_x", "vel_y", "vel_z", "pos_x", "pos_y", "pos_z"};
+  for (const char* n : kSigma) f << ",est_sd_" << n;
+  f << ",est_pos_err_m,u_a,u_e,u_r,u_t\n";
   std::size_t ei = 0;
   for (const auto& t : log.truth) {
     while (ei + 1 < log.estimates.size() && log.estimates[ei + 1].header.t_sample_ns <= t.header.t_sample_ns) ++ei;
@@ -58,6 +63,18 @@ void writeTrajectoryCsv(const std::filesystem::path& p, const FlightLog& log) {
       } else {
         f << ",";
       }
+    }
+    for (int i = 0; i < 9; ++i) {
+      if (have_est) {
+        f << "," << std::sqrt(std::max(0.0, log.estimates[ei].cov_diag[i]));
+      } else {
+        f << ",";
+      }
+    }
+    if (have_est) {
+      f << "," << (log.estimates[ei].x.head<3>() - t.x.head<3>()).norm();
+    } else {
+      f << ",";
     }
     for (int i = 0; i < core::kInputDim; ++i) f << "," << t.u_applied[i];
     f << "\n";
@@ -137,6 +154,11 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
                 mission.sensor.c_str(), mission.map.c_str(), mission.estimator.c_str(), s.solves, s.feasible,
                 s.solve_p50_ms);
   d.notes.emplace_back(buf);
+  if (mission.estimator != "truth") {
+    std::snprintf(buf, sizeof(buf), "estimation: position RMSE %.3f m, final error %.3f m, divergences %llu",
+                  s.position_rmse_m, s.final_position_error_m, static_cast<unsigned long long>(s.divergences));
+    d.notes.emplace_back(buf);
+  }
   const auto& w = *mission.world;
   d.true_walls.width = w.width();
   d.true_walls.height = w.height();
@@ -148,12 +170,17 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
   for (const auto& t : log.truth) d.flown.emplace_back(t.x[0], t.x[1]);
   if (mission.estimator != "truth") {
     for (const auto& e : log.estimates) d.estimated.emplace_back(e.x[0], e.x[1]);
+    bool have_cov = false;
+    for (const auto& e : log.estimates) have_cov = have_cov || e.cov_diag.tail<3>().sum() > 0.0;
     for (const auto& e : log.estimates) {
       if (const TruthSample* t = truthAt(log.truth, e.header.t_sample_ns)) {
         d.position_error.emplace_back(core::nsToSeconds(e.header.t_sample_ns),
                                       (e.x.head<3>() - t->x.head<3>()).norm());
+        // 3 sigma of the error's norm taken as 3 sqrt(trace P_pos) (the RMS bound of the 3-vector).
+        if (have_cov) d.position_3sigma_m.push_back(3.0 * std::sqrt(std::max(0.0, e.cov_diag.tail<3>().sum())));
       }
     }
+    d.estimator = mission.estimator;
   }
   const std::size_t keep = 12;  // the last few plans' paths, so the picture stays legible
   for (std::size_t i = 0; i < log.plans.size(); ++i) {
@@ -235,8 +262,11 @@ std::string summaryJson(const RunSummary& s) {
       .field("min_clearance_m", s.min_clearance_m);
   w.key("estimation")
       .beginObject()
+      .field("estimator", s.estimator)
       .field("position_rmse_m", s.position_rmse_m)
       .field("final_position_error_m", s.final_position_error_m)
+      .field("divergences", static_cast<unsigned long long>(s.divergences))
+      .field("frames_dropped", static_cast<unsigned long long>(s.frames_dropped))
       .endObject();
   w.key("planner")
       .beginObject()
@@ -277,8 +307,9 @@ void printSummaryTable(const RunSummary& s) {
     std::printf("planner: %lld solves, %lld feasible, solve p50 %.2f ms p99 %.2f ms\n", s.solves, s.feasible,
                 s.solve_p50_ms, s.solve_p99_ms);
   }
-  if (s.position_rmse_m > 0.0) {
-    std::printf("estimation: position RMSE %.3f m, final error %.3f m\n", s.position_rmse_m, s.final_position_error_m);
+  if (s.estimator != "truth" && !s.estimator.empty()) {
+    std::printf("estimation (%s): position RMSE %.3f m, final error %.3f m, divergences %llu\n", s.estimator.c_str(),
+                s.position_rmse_m, s.final_position_error_m, static_cast<unsigned long long>(s.divergences));
   }
   std::printf("%-11s %8s %9s %8s %7s %8s %10s %10s %10s %10s\n", "task", "rate_hz", "deadline", "cycles", "misses",
               "overruns", "p50_us", "p99_us", "max_us", "jit99_us");

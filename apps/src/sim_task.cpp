@@ -44,7 +44,9 @@ SimTask::SimTask(const Mission& mission, Channels& channels, std::function<void(
       u_(mission.trim.u) {
   // Only produce what some consumer reads: sensors for a known map and true state are idle.
   want_lidar_ = mission.map == "observed" && mission.sensor == "lidar";
-  want_frames_ = (mission.map == "observed" && mission.sensor == "stereo") || mission.estimator == "ukf";
+  frames_to_mapping_ = mission.map == "observed" && mission.sensor == "stereo";
+  frames_to_estimation_ = mission.estimator == "ukf";
+  want_frames_ = frames_to_mapping_ || frames_to_estimation_;
   if (want_frames_) {
     camera_ = std::make_unique<sim::StereoCamera>(*mission.world, mission.camera, mission.seed);
   }
@@ -121,8 +123,8 @@ void SimTask::commit(core::TimeNs t_visible_ns) {
     have_scan_ = false;
   }
   if (frame_) {
-    (void)ch_.frames_to_mapping.tryPush(frame_);
-    if (mission_.estimator == "ukf") (void)ch_.frames_to_estimation.tryPush(frame_);
+    if (frames_to_mapping_) (void)ch_.frames_to_mapping.tryPush(frame_);
+    if (frames_to_estimation_) (void)ch_.frames_to_estimation.tryPush(frame_);
     frame_.reset();
   }
 }

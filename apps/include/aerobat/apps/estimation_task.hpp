@@ -1,10 +1,20 @@
 #pragma once
 /// \file estimation_task.hpp
 /// The `estimation` task: runs the mission's estimator on the IMU stream (and, for S-UKF-LG,
-/// camera frames) and publishes the state estimate to control, planning and mapping.
-/// `truth` passes the simulator's state through; `imu` is the dead-reckoning baseline.
+/// the stereo frames) and publishes the state estimate to control, planning and mapping.
+/// `truth` passes the simulator's state through; `imu` is the dead-reckoning baseline; `ukf`
+/// is S-UKF-LG (thesis §5.2.1) with the mission's `estimation:` options.
 /// Actuator entries (deflections, thrust) come from servo feedback in every mode.
+///
+/// Each cycle feeds every IMU sample and frame that arrived, in time order (a frame after the
+/// IMU sample of the same sim step), then publishes stateAt(release) with the covariance
+/// diagonal. Like the thesis, the estimator starts from the mission's known initial state.
+///
+/// Divergence (S-UKF-LG's status() turning kDiverged): an kEstimatorReset event, then a
+/// re-initialisation from the last healthy estimate -- never from the truth -- with the
+/// configured initial covariance. The published estimate stays the last healthy one meanwhile.
 
+#include <cstdint>
 #include <memory>
 
 #include "aerobat/apps/channels.hpp"
@@ -20,7 +30,15 @@ class EstimationTask final : public middleware::Task {
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
 
+  /// Divergences detected (and filter re-initialisations done). After run() only.
+  [[nodiscard]] std::uint64_t divergences() const noexcept { return divergences_; }
+
  private:
+  /// Feed the queued IMU samples and frames in time order.
+  void feedSensors(core::TimeNs t_release_ns);
+  /// kDiverged -> event and reset from the last healthy estimate.
+  void handleDivergence(core::TimeNs t_release_ns);
+
   const Mission& mission_;
   Channels& ch_;
   std::unique_ptr<estimation::Estimator> estimator_;  ///< null for truth
@@ -28,6 +46,8 @@ class EstimationTask final : public middleware::Task {
   EstimateMsg pending_;
   bool have_pending_ = false;
   std::uint64_t seq_ = 0;
+  std::uint64_t cycle_ = 0;
+  std::uint64_t divergences_ = 0;
 };
 
 }  // namespace aerobat::apps

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "aerobat/control/tvlqr_policy.hpp"
+#include "aerobat/estimation/estimator_options.hpp"
 #include "aerobat/middleware/task_config.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
 #include "aerobat/sim/airframe.hpp"
@@ -71,6 +72,9 @@ struct Mission {
   sim::CameraOptions camera;
   /// planner: and control: blocks (RRT, smoothing, horizon, transcription, TVLQR weights).
   planning::NmpcOptions nmpc;
+  /// estimation: block (S-UKF-LG and its front end); read and validated for every estimator,
+  /// used by `ukf`.
+  estimation::EstimatorOptions estimation;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
 
@@ -85,8 +89,9 @@ struct Mission {
   [[nodiscard]] std::string describe() const;
 };
 
-/// Default timing of each task on a 2-core machine (documented in the README).
-[[nodiscard]] middleware::TaskConfig defaultTaskConfig(const std::string& name);
+/// Default timing of each task on a 2-core machine (documented in the README). `estimator`
+/// selects the estimation task's default deadline (S-UKF-LG needs more than the baselines).
+[[nodiscard]] middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator = "truth");
 
 /// Load `path`, apply `sets` (`key.sub=value`, in order), validate, and resolve the world,
 /// airframe and trim. `seed_override` replaces the mission's seed when given.

@@ -56,6 +56,10 @@ struct ReportData {
   std::vector<TaskTiming> tasks;
   /// (t_s, position error m); empty when the estimator is the truth.
   std::vector<std::pair<double, double>> position_error;
+  /// 3 sigma of the position error (m), parallel to position_error; empty when the estimator
+  /// keeps no covariance (imu dead reckoning).
+  std::vector<double> position_3sigma_m;
+  std::string estimator = "truth";  ///< names the error plot
   std::vector<std::string> notes;  ///< lines printed under the title (outcome, figures)
 };
 

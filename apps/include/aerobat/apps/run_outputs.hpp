@@ -26,8 +26,11 @@ struct RunSummary {
   double goal_distance_m = 0.0;
   double flight_time_s = 0.0;
   double min_clearance_m = 0.0;
-  double position_rmse_m = 0.0;
+  std::string estimator;              ///< truth | imu | ukf
+  double position_rmse_m = 0.0;       ///< over every published estimate, against the truth then
   double final_position_error_m = 0.0;
+  std::uint64_t divergences = 0;      ///< estimator divergences (each followed by a re-initialisation)
+  std::uint64_t frames_dropped = 0;   ///< stereo frames the estimation queue rejected (full)
   long long solves = 0, feasible = 0;
   double solve_p50_ms = 0.0, solve_p99_ms = 0.0, cycle_p99_ms = 0.0;
   std::vector<middleware::TaskStatsSnapshot> tasks;

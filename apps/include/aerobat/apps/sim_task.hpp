@@ -56,6 +56,8 @@ class SimTask final : public middleware::Task {
   std::unique_ptr<sim::StereoCamera> camera_;  ///< only when a consumer needs frames
   bool want_lidar_ = false;
   bool want_frames_ = false;
+  bool frames_to_mapping_ = false;     ///< stereo mapping reads frames
+  bool frames_to_estimation_ = false;  ///< S-UKF-LG reads frames
 
   core::StateVector x_;
   core::InputVector u_;          ///< command held since the last step (clamped)
