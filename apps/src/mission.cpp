@@ -12,6 +12,11 @@ using core::ConfigNode;
 namespace {
 /// Default estimation deadline for `estimator: ukf`, ms (see defaultTaskConfig).
 constexpr double kUkfEstimationDeadlineMs = 10.0;
+/// Default planner.estimation_margin_m for `estimator: ukf`, m: the plan is made around the
+/// estimate, the vehicle flies where it really is. VIO yaw drift puts the estimate 0.2-0.3 m
+/// beside the truth by the hallway's second corner (README, estimation); with the bare 0.24 m
+/// between the constraint radius and the airframe's, 2 of 20 seeds touched a wall there.
+constexpr double kUkfPlanningMarginM = 0.1;
 }  // namespace
 
 middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator) {
@@ -124,6 +129,8 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   // The plan becomes visible at the planning deadline (lockstep) or earlier (real time): start
   // it where the vehicle will be then, unless the mission says otherwise.
   if (!root.child("planner").has("latency_s")) m.nmpc.latency_s = m.task("planning").deadlineMs() / 1000.0;
+  m.estimation_margin_m = root.child("planner").getNumber(
+      "estimation_margin_m", m.estimator == "ukf" ? kUkfPlanningMarginM : 0.0, 0.0, 2.0);
   root.rejectUnknownKeys();
 
   // Resolve the files the mission names; their own errors name their own files.
@@ -133,6 +140,12 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   const auto& lim = m.airframe.limits;
   m.input_limits.u_min << -lim.surface_rate_max_rad_s, lim.throttle_min;
   m.input_limits.u_max << lim.surface_rate_max_rad_s, lim.throttle_max;
+  // The estimate's error margin widens both clearance constraints (RRT and transcription).
+  if (m.estimation_margin_m > 0.0) {
+    auto& r = m.nmpc.transcription.obstacle_radius_m;
+    r = (r > 0.0 ? r : m.airframe.collision_radius_m) + m.estimation_margin_m;
+    m.nmpc.geometry.rrt.radius_m += m.estimation_margin_m;
+  }
   m.trim = sim::trimLevelFlight(m.airframe, m.start.speed_mps);
   if (!m.trim.success) {
     start.fail("speed", "no level-flight trim at " + std::to_string(m.start.speed_mps) + " m/s for airframe '" +
@@ -155,6 +168,10 @@ std::string Mission::describe() const {
      << " s\n";
   os << "  sensor " << sensor << ", map " << map << ", estimator " << estimator << "\n";
   if (estimator == "ukf") os << "  " << estimation.describe() << "\n";
+  if (estimation_margin_m > 0.0) {
+    os << "  planner clearance +" << estimation_margin_m << " m for the estimate's error (RRT radius "
+       << nmpc.geometry.rrt.radius_m << " m, transcription radius " << nmpc.transcription.obstacle_radius_m << " m)\n";
+  }
   for (const auto& n : kTaskNames) os << "  task " << tasks.at(n).describe() << "\n";
   return os.str();
 }

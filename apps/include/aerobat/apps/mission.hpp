@@ -75,6 +75,9 @@ struct Mission {
   /// estimation: block (S-UKF-LG and its front end); read and validated for every estimator,
   /// used by `ukf`.
   estimation::EstimatorOptions estimation;
+  /// planner.estimation_margin_m: added to the RRT and transcription clearance radii because
+  /// the plan is made around the estimate (default 0.15 m for ukf, 0 otherwise; README).
+  double estimation_margin_m = 0.0;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
 
