@@ -12,6 +12,7 @@ using core::ConfigNode;
 namespace {
 /// Default estimation deadline for `estimator: ukf`, ms (see defaultTaskConfig).
 constexpr double kUkfEstimationDeadlineMs = 10.0;
+constexpr int kUkfEstimationCpu = 1;
 /// Default planner.estimation_margin_m for `estimator: ukf`, m: the plan is made around the
 /// estimate, the vehicle flies where it really is. VIO yaw drift puts the estimate 0.2-0.3 m
 /// beside the truth by the hallway's second corner (README, estimation); with the bare 0.24 m
@@ -27,9 +28,12 @@ middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::str
   if (name == "sim") return TaskConfig::make(name, 100.0, 10.0, 90, 0);
   if (name == "estimation") {
     // S-UKF-LG runs its image front end and MSCKF update in the cycle a frame arrives (every
-    // third or fourth cycle): its p99 exceeds 5 ms on this machine (README, estimation), so the
-    // default deadline is the whole period. The baselines are microseconds.
-    return TaskConfig::make(name, 100.0, estimator == "ukf" ? kUkfEstimationDeadlineMs : 5.0, 70, 0);
+    // third or fourth cycle, 4-6 ms; README, estimation). Deadline = the period: control, its
+    // first reader, releases one period later anyway. CPU 1: on CPU 0 it shares the frame
+    // cycle with the sim's render (prio 90) and overran the period; on CPU 1 it only preempts
+    // planning and mapping. The baselines take microseconds and stay with the 100 Hz loop.
+    if (estimator == "ukf") return TaskConfig::make(name, 100.0, kUkfEstimationDeadlineMs, 70, kUkfEstimationCpu);
+    return TaskConfig::make(name, 100.0, 5.0, 70, 0);
   }
   if (name == "mapping") return TaskConfig::make(name, 20.0, 50.0, 50, 1);
   if (name == "planning") return TaskConfig::make(name, 5.0, 200.0, 40, 1);

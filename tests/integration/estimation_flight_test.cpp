@@ -138,5 +138,24 @@ TEST(EstimationFlight, DivergenceIsAnEventAndTheFilterRestartsFromItsLastHealthy
   EXPECT_TRUE(std::all_of(e.err_m.begin(), e.err_m.end(), [](double v) { return std::isfinite(v); }));
 }
 
+TEST(EstimationFlight, UkfRunsOnTheRealtimeExecutorThreads) {
+  // The threaded wiring (sim -> IMU/frame queues -> estimation -> mailboxes), for TSan; counts
+  // only, with wide margins (the machine is shared).
+  const Mission m = loadMission(hallway(), {"estimator=ukf", "time_limit_s=1.5"}, 4);
+  RunArgs args;
+  args.clock = "realtime";
+  args.quiet = true;
+  FlightLog log;
+  const RunSummary s = flyMission(m, args, &log);
+  EXPECT_NE(s.outcome, "aborted");
+  const auto est = std::find_if(s.tasks.begin(), s.tasks.end(), [](const auto& t) { return t.name == "estimation"; });
+  ASSERT_NE(est, s.tasks.end());
+  EXPECT_GT(est->cycles, 20u);
+  EXPECT_GT(log.estimates.size(), 20u);
+  std::size_t with_cov = 0;
+  for (const auto& e : log.estimates) with_cov += e.valid && e.cov_diag.tail<3>().minCoeff() > 0.0 ? 1 : 0;
+  EXPECT_GT(with_cov, log.estimates.size() / 2);
+}
+
 }  // namespace
 }  // namespace aerobat::apps

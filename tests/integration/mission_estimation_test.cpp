@@ -48,13 +48,28 @@ TEST(MissionEstimation, DefaultsWithoutAnEstimationBlock) {
   EXPECT_DOUBLE_EQ(m.estimation.initial_position_sigma, defaults.initial_position_sigma);
 }
 
-TEST(MissionEstimation, UkfGetsTheWholePeriodAsDefaultDeadlineUnlessTheMissionSetsOne) {
+TEST(MissionEstimation, UkfGetsTheWholePeriodAndCpu1AsDefaultsUnlessTheMissionSetsThem) {
   const Mission ukf = loadMission(hallway(), {"estimator=ukf"});
   const Mission imu = loadMission(hallway(), {"estimator=imu"});
   EXPECT_DOUBLE_EQ(ukf.task("estimation").deadlineMs(), 10.0);
   EXPECT_DOUBLE_EQ(imu.task("estimation").deadlineMs(), 5.0);
+  EXPECT_EQ(ukf.task("estimation").cpu, 1) << "away from the sim's render on CPU 0";
+  EXPECT_EQ(imu.task("estimation").cpu, 0);
   const Mission set = loadMission(hallway(), {"estimator=ukf", "tasks.estimation.deadline_ms=4"});
   EXPECT_DOUBLE_EQ(set.task("estimation").deadlineMs(), 4.0);
+}
+
+TEST(MissionEstimation, PlannerClearanceGetsTheEstimationMargin) {
+  const Mission truth = loadMission(hallway(), {});
+  const Mission ukf = loadMission(hallway(), {"estimator=ukf"});
+  EXPECT_DOUBLE_EQ(truth.estimation_margin_m, 0.0);
+  EXPECT_DOUBLE_EQ(ukf.estimation_margin_m, 0.1);
+  EXPECT_NEAR(ukf.nmpc.geometry.rrt.radius_m, truth.nmpc.geometry.rrt.radius_m + 0.1, 1e-12);
+  EXPECT_NEAR(ukf.nmpc.transcription.obstacle_radius_m, truth.nmpc.transcription.obstacle_radius_m + 0.1, 1e-12);
+  const Mission zero = loadMission(hallway(), {"estimator=ukf", "planner.estimation_margin_m=0"});
+  EXPECT_DOUBLE_EQ(zero.nmpc.geometry.rrt.radius_m, truth.nmpc.geometry.rrt.radius_m);
+  EXPECT_NE(loadError({"planner.estimation_margin_m=-1"}).find("--set planner.estimation_margin_m: value -1 is out of range"),
+            std::string::npos);
 }
 
 TEST(MissionEstimation, BadValuesNameTheKeyAndWhatIsAllowed) {
