@@ -146,17 +146,13 @@ void drawErrorPlot(std::ostringstream& os, const ReportData& d, double left, dou
   const double t_max = std::max(err.back().first, 1e-3);
   double e_max = 0.05;
   for (const auto& p : err) e_max = std::max(e_max, p.second);
-  // The bound may run far above the error (e.g. after the features leave the view): the axis
-  // follows the error, up to twice its peak, and the bound is clipped to it.
   if (with_sigma) {
-    double s_max = 0.0;
-    for (double v : sig) s_max = std::max(s_max, v);
-    e_max = std::max(e_max, std::min(s_max, 2.0 * e_max));
+    for (double v : sig) e_max = std::max(e_max, v);
   }
   const auto series = [&](auto value_at, const std::string& stroke, const std::string& extra) {
     os << "<polyline fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"1.5\" " << extra << " points=\"";
     for (std::size_t i = 0; i < err.size(); ++i) {
-      const double v = std::min(value_at(i), e_max);
+      const double v = value_at(i);
       os << fmt(left + err[i].first / t_max * width, 1) << "," << fmt(top + height - v / e_max * height, 1) << " ";
     }
     os << "\"/>\n";
@@ -183,7 +179,7 @@ std::string renderReportSvg(const ReportData& d) {
   const double map_w_m = std::max(f.x1 - f.x0, 1.0), map_h_m = std::max(f.y1 - f.y0, 1.0);
   f.scale = std::min(760.0 / map_w_m, 620.0 / map_h_m);
   f.left = 20;
-  f.top = 70;
+  f.top = std::max(70.0, 44.0 + 14.0 * static_cast<double>(d.notes.size()));
   const double map_w = map_w_m * f.scale, map_h = map_h_m * f.scale;
   const double side_left = f.left + map_w + 30, side_w = 520;
   const double timings_h = 54.0 * static_cast<double>(d.tasks.size()) + 40;

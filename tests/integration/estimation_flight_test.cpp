@@ -150,11 +150,12 @@ TEST(EstimationFlight, UkfRunsOnTheRealtimeExecutorThreads) {
   EXPECT_NE(s.outcome, "aborted");
   const auto est = std::find_if(s.tasks.begin(), s.tasks.end(), [](const auto& t) { return t.name == "estimation"; });
   ASSERT_NE(est, s.tasks.end());
-  EXPECT_GT(est->cycles, 20u);
-  EXPECT_GT(log.estimates.size(), 20u);
+  // 150 releases in 1.5 s; under TSan a frame cycle takes longer than many periods (overruns).
+  EXPECT_GE(est->cycles, 5u);
+  ASSERT_GE(log.estimates.size(), 5u);
   std::size_t with_cov = 0;
   for (const auto& e : log.estimates) with_cov += e.valid && e.cov_diag.tail<3>().minCoeff() > 0.0 ? 1 : 0;
-  EXPECT_GT(with_cov, log.estimates.size() / 2);
+  EXPECT_EQ(with_cov, log.estimates.size()) << "every published estimate is valid and has a covariance";
 }
 
 }  // namespace
