@@ -70,7 +70,8 @@ TEST(EstimationFlight, UkfHallwayReachesTheGoalWithBoundedPositionError) {
   EXPECT_EQ(s.estimator, "ukf");
   EXPECT_EQ(s.divergences, 0u);
   EXPECT_EQ(s.frames_dropped, 0u);
-  // Measured: RMSE ~0.1 m, final ~0.2 m over the ~11 s flight (README); margins of ~3x.
+  // Measured (seed 1): RMSE 0.146 m, final 0.313 m over the 10.8 s flight (README: 20 seeds,
+  // RMSE up to 0.33 m); the bounds leave a margin for other machines' floating point.
   EXPECT_GT(s.position_rmse_m, 0.0) << "the estimate is not the truth";
   EXPECT_LT(s.position_rmse_m, 0.35);
   EXPECT_LT(s.final_position_error_m, 0.6);
@@ -96,7 +97,8 @@ TEST(EstimationFlight, ImuOnlyErrorGrowsFarBeyondUkfOverTheSameFlight) {
   ASSERT_FALSE(eu.t_s.empty());
   ASSERT_FALSE(ei.t_s.empty());
   // Same seed: same start, same IMU noise until the flights part. Compare over the time both flew
-  // (the IMU-only flight may end early against a wall).
+  // (the IMU-only flight hits a wall at 4.66 s). Measured: RMS 1.00 m vs 0.022 m, error at
+  // 4.66 s 2.34 m vs 0.039 m.
   const double t_common = std::min(eu.t_s.back(), ei.t_s.back());
   ASSERT_GT(t_common, 1.5);
   EXPECT_GT(rmsUntil(ei, t_common), 3.0 * rmsUntil(eu, t_common));
