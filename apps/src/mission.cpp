@@ -13,11 +13,6 @@ namespace {
 /// Default estimation deadline for `estimator: ukf`, ms (see defaultTaskConfig).
 constexpr double kUkfEstimationDeadlineMs = 10.0;
 constexpr int kUkfEstimationCpu = 1;
-/// Default planner.estimation_margin_m for `estimator: ukf`, m: the plan is made around the
-/// estimate, the vehicle flies where it really is. VIO yaw drift puts the estimate 0.2-0.3 m
-/// beside the truth by the hallway's second corner (README, estimation); with the bare 0.24 m
-/// between the constraint radius and the airframe's, 2 of 20 seeds touched a wall there.
-constexpr double kUkfPlanningMarginM = 0.1;
 }  // namespace
 
 middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator) {
@@ -133,8 +128,9 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   // The plan becomes visible at the planning deadline (lockstep) or earlier (real time): start
   // it where the vehicle will be then, unless the mission says otherwise.
   if (!root.child("planner").has("latency_s")) m.nmpc.latency_s = m.task("planning").deadlineMs() / 1000.0;
-  m.estimation_margin_m = root.child("planner").getNumber(
-      "estimation_margin_m", m.estimator == "ukf" ? kUkfPlanningMarginM : 0.0, 0.0, 2.0);
+  // Off by default: over hallway seeds 1-40 with ukf, 0.1 m traded second-corner failures
+  // (estimate error) for first-corner ones (a tighter corridor), 37/40 either way (README).
+  m.estimation_margin_m = root.child("planner").getNumber("estimation_margin_m", 0.0, 0.0, 2.0);
   root.rejectUnknownKeys();
 
   // Resolve the files the mission names; their own errors name their own files.

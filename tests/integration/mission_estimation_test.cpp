@@ -63,11 +63,11 @@ TEST(MissionEstimation, PlannerClearanceGetsTheEstimationMargin) {
   const Mission truth = loadMission(hallway(), {});
   const Mission ukf = loadMission(hallway(), {"estimator=ukf"});
   EXPECT_DOUBLE_EQ(truth.estimation_margin_m, 0.0);
-  EXPECT_DOUBLE_EQ(ukf.estimation_margin_m, 0.1);
-  EXPECT_NEAR(ukf.nmpc.geometry.rrt.radius_m, truth.nmpc.geometry.rrt.radius_m + 0.1, 1e-12);
-  EXPECT_NEAR(ukf.nmpc.transcription.obstacle_radius_m, truth.nmpc.transcription.obstacle_radius_m + 0.1, 1e-12);
-  const Mission zero = loadMission(hallway(), {"estimator=ukf", "planner.estimation_margin_m=0"});
-  EXPECT_DOUBLE_EQ(zero.nmpc.geometry.rrt.radius_m, truth.nmpc.geometry.rrt.radius_m);
+  EXPECT_DOUBLE_EQ(ukf.estimation_margin_m, 0.0) << "off by default";
+  EXPECT_DOUBLE_EQ(ukf.nmpc.geometry.rrt.radius_m, truth.nmpc.geometry.rrt.radius_m);
+  const Mission wide = loadMission(hallway(), {"estimator=ukf", "planner.estimation_margin_m=0.1"});
+  EXPECT_NEAR(wide.nmpc.geometry.rrt.radius_m, truth.nmpc.geometry.rrt.radius_m + 0.1, 1e-12);
+  EXPECT_NEAR(wide.nmpc.transcription.obstacle_radius_m, truth.nmpc.transcription.obstacle_radius_m + 0.1, 1e-12);
   EXPECT_NE(loadError({"planner.estimation_margin_m=-1"}).find("--set planner.estimation_margin_m: value -1 is out of range"),
             std::string::npos);
 }

@@ -76,7 +76,7 @@ struct Mission {
   /// used by `ukf`.
   estimation::EstimatorOptions estimation;
   /// planner.estimation_margin_m: added to the RRT and transcription clearance radii because
-  /// the plan is made around the estimate (default 0.15 m for ukf, 0 otherwise; README).
+  /// the plan is made around the estimate, not the true position (default 0; README).
   double estimation_margin_m = 0.0;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
