@@ -9,13 +9,27 @@ namespace aerobat::apps {
 using core::ConfigError;
 using core::ConfigNode;
 
-middleware::TaskConfig defaultTaskConfig(const std::string& name) {
+namespace {
+/// Default estimation deadline for `estimator: ukf`, ms (see defaultTaskConfig).
+constexpr double kUkfEstimationDeadlineMs = 10.0;
+constexpr int kUkfEstimationCpu = 1;
+}  // namespace
+
+middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator) {
   // Placement on 2 cores: CPU 0 runs the 100 Hz loop (sim, estimation, control); CPU 1 the
   // heavy, slower work (mapping, planning). Monitor and telemetry float. Priorities only take
   // effect where SCHED_FIFO is permitted.
   using middleware::TaskConfig;
   if (name == "sim") return TaskConfig::make(name, 100.0, 10.0, 90, 0);
-  if (name == "estimation") return TaskConfig::make(name, 100.0, 5.0, 70, 0);
+  if (name == "estimation") {
+    // S-UKF-LG runs its image front end and MSCKF update in the cycle a frame arrives (every
+    // third or fourth cycle, 4-6 ms; README, estimation). Deadline = the period: control, its
+    // first reader, releases one period later anyway. CPU 1: on CPU 0 it shares the frame
+    // cycle with the sim's render (prio 90) and overran the period; on CPU 1 it only preempts
+    // planning and mapping. The baselines take microseconds and stay with the 100 Hz loop.
+    if (estimator == "ukf") return TaskConfig::make(name, 100.0, kUkfEstimationDeadlineMs, 70, kUkfEstimationCpu);
+    return TaskConfig::make(name, 100.0, 5.0, 70, 0);
+  }
   if (name == "mapping") return TaskConfig::make(name, 20.0, 50.0, 50, 1);
   if (name == "planning") return TaskConfig::make(name, 5.0, 200.0, 40, 1);
   if (name == "control") return TaskConfig::make(name, 100.0, 5.0, 80, 0);
@@ -29,7 +43,7 @@ namespace {
 void readTasks(const ConfigNode& root, Mission& m) {
   const ConfigNode tasks = root.child("tasks");
   for (const auto& name : kTaskNames) {
-    m.tasks.emplace(name, middleware::TaskConfig::fromConfig(tasks, name, defaultTaskConfig(name)));
+    m.tasks.emplace(name, middleware::TaskConfig::fromConfig(tasks, name, defaultTaskConfig(name, m.estimator)));
   }
 }
 
@@ -102,7 +116,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.time_limit_s = root.getNumber("time_limit_s", 60.0, 0.1, 3600.0);
   m.sensor = root.getEnum("sensor", "lidar", {"lidar", "stereo"});
   m.map = root.getEnum("map", "known", {"known", "observed"});
-  m.estimator = root.getEnum("estimator", "truth", {"truth", "imu"});
+  m.estimator = root.getEnum("estimator", "truth", {"truth", "imu", "ukf"});
   m.sim_substeps = static_cast<int>(root.child("sim").getInt("substeps", 4, 1, 100));
 
   const ConfigNode sensors = root.child("sensors");
@@ -111,6 +125,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.camera = sim::CameraOptions::fromConfig(sensors.child("camera"));
   m.nmpc = planning::NmpcOptions::fromConfig(root.child("planner"), root.child("control"));
   readMapping(root, m);
+  m.estimation = estimation::EstimatorOptions::fromConfig(root.child("estimation"));
   const ConfigNode dds = root.child("dds");
   m.dds.enabled = dds.get<bool>("enabled", true);
   m.dds.domain = static_cast<int>(dds.getInt("domain", 0, 0, 232));
@@ -136,6 +151,9 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   // The plan becomes visible at the planning deadline (lockstep) or earlier (real time): start
   // it where the vehicle will be then, unless the mission says otherwise.
   if (!root.child("planner").has("latency_s")) m.nmpc.latency_s = m.task("planning").deadlineMs() / 1000.0;
+  // Off by default: over hallway seeds 1-40 with ukf, 0.1 m traded second-corner failures
+  // (estimate error) for first-corner ones (a tighter corridor), 37/40 either way (README).
+  m.estimation_margin_m = root.child("planner").getNumber("estimation_margin_m", 0.0, 0.0, 2.0);
   root.rejectUnknownKeys();
 
   // Resolve the files the mission names; their own errors name their own files.
@@ -145,6 +163,12 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   const auto& lim = m.airframe.limits;
   m.input_limits.u_min << -lim.surface_rate_max_rad_s, lim.throttle_min;
   m.input_limits.u_max << lim.surface_rate_max_rad_s, lim.throttle_max;
+  // The estimate's error margin widens both clearance constraints (RRT and transcription).
+  if (m.estimation_margin_m > 0.0) {
+    auto& r = m.nmpc.transcription.obstacle_radius_m;
+    r = (r > 0.0 ? r : m.airframe.collision_radius_m) + m.estimation_margin_m;
+    m.nmpc.geometry.rrt.radius_m += m.estimation_margin_m;
+  }
   m.trim = sim::trimLevelFlight(m.airframe, m.start.speed_mps);
   if (!m.trim.success) {
     start.fail("speed", "no level-flight trim at " + std::to_string(m.start.speed_mps) + " m/s for airframe '" +
@@ -171,6 +195,11 @@ std::string Mission::describe() const {
   if (map == "observed") {
     std::istringstream lines(mapping.describe());
     for (std::string line; std::getline(lines, line);) os << "  " << line << "\n";
+  }
+  if (estimator == "ukf") os << "  " << estimation.describe() << "\n";
+  if (estimation_margin_m > 0.0) {
+    os << "  planner clearance +" << estimation_margin_m << " m for the estimate's error (RRT radius "
+       << nmpc.geometry.rrt.radius_m << " m, transcription radius " << nmpc.transcription.obstacle_radius_m << " m)\n";
   }
   for (const auto& n : kTaskNames) os << "  task " << tasks.at(n).describe() << "\n";
   return os.str();

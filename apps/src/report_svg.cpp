@@ -127,10 +127,14 @@ void drawTimings(std::ostringstream& os, const std::vector<TaskTiming>& tasks, d
   os << "\n";
 }
 
-void drawErrorPlot(std::ostringstream& os, const std::vector<std::pair<double, double>>& err, double left,
-                   double top, double width, double height) {
+/// Position error over time and, when the estimator reports one, its 3 sigma bound.
+void drawErrorPlot(std::ostringstream& os, const ReportData& d, double left, double top, double width,
+                   double height) {
+  const auto& err = d.position_error;
+  const auto& sig = d.position_3sigma_m;
   os << "<text x=\"" << fmt(left) << "\" y=\"" << fmt(top - 8)
-     << "\" font-size=\"13\" font-weight=\"bold\">Estimation position error</text>\n";
+     << "\" font-size=\"13\" font-weight=\"bold\">Estimation position error (" << escapeXml(d.estimator)
+     << ")</text>\n";
   os << "<rect x=\"" << fmt(left) << "\" y=\"" << fmt(top) << "\" width=\"" << fmt(width) << "\" height=\""
      << fmt(height) << "\" fill=\"#f4f4f4\"/>\n";
   if (err.empty()) {
@@ -138,17 +142,29 @@ void drawErrorPlot(std::ostringstream& os, const std::vector<std::pair<double, d
        << "\" font-size=\"11\" fill=\"#555\">estimator: truth (no error to show)</text>\n";
     return;
   }
+  const bool with_sigma = sig.size() == err.size();
   const double t_max = std::max(err.back().first, 1e-3);
   double e_max = 0.05;
   for (const auto& p : err) e_max = std::max(e_max, p.second);
-  os << "<polyline fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\" points=\"";
-  for (const auto& [t, e] : err) {
-    os << fmt(left + t / t_max * width, 1) << "," << fmt(top + height - e / e_max * height, 1) << " ";
+  if (with_sigma) {
+    for (double v : sig) e_max = std::max(e_max, v);
   }
-  os << "\"/>\n";
+  const auto series = [&](auto value_at, const std::string& stroke, const std::string& extra) {
+    os << "<polyline fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"1.5\" " << extra << " points=\"";
+    for (std::size_t i = 0; i < err.size(); ++i) {
+      const double v = value_at(i);
+      os << fmt(left + err[i].first / t_max * width, 1) << "," << fmt(top + height - v / e_max * height, 1) << " ";
+    }
+    os << "\"/>\n";
+  };
+  if (with_sigma) series([&](std::size_t i) { return sig[i]; }, "#555555", "stroke-dasharray=\"5 3\"");
+  series([&](std::size_t i) { return err[i].second; }, "#d62728", "");
   os << "<text x=\"" << fmt(left + 4) << "\" y=\"" << fmt(top + 12) << "\" font-size=\"9\">" << fmt(e_max, 2)
      << " m</text><text x=\"" << fmt(left + width - 40) << "\" y=\"" << fmt(top + height + 12)
      << "\" font-size=\"9\">" << fmt(t_max, 1) << " s</text>\n";
+  os << "<text x=\"" << fmt(left + width - 230) << "\" y=\"" << fmt(top + 12)
+     << "\" font-size=\"9\"><tspan fill=\"#d62728\">|position error|</tspan>"
+     << (with_sigma ? "  <tspan fill=\"#555555\">- - 3 sqrt(trace P_pos)</tspan>" : "  (no covariance)") << "</text>\n";
 }
 
 }  // namespace
@@ -163,12 +179,13 @@ std::string renderReportSvg(const ReportData& d) {
   const double map_w_m = std::max(f.x1 - f.x0, 1.0), map_h_m = std::max(f.y1 - f.y0, 1.0);
   f.scale = std::min(760.0 / map_w_m, 620.0 / map_h_m);
   f.left = 20;
-  f.top = 70;
+  f.top = std::max(70.0, 44.0 + 14.0 * static_cast<double>(d.notes.size()));
   const double map_w = map_w_m * f.scale, map_h = map_h_m * f.scale;
   const double side_left = f.left + map_w + 30, side_w = 520;
   const double timings_h = 54.0 * static_cast<double>(d.tasks.size()) + 40;
   const double width = side_left + side_w + 20;
-  const double height = std::max(f.top + map_h + 30, f.top + timings_h + 200);
+  const double error_top = f.top + 130 + timings_h + 30, error_h = 110;
+  const double height = std::max(f.top + map_h + 30, error_top + error_h + 24);
 
   std::ostringstream os;
   os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(width, 0) << "\" height=\"" << fmt(height, 0)
@@ -212,7 +229,7 @@ std::string renderReportSvg(const ReportData& d) {
      << fmt(f.left + 12) << "\" y=\"" << fmt(f.top + map_h - 18) << "\" font-size=\"10\">5 m</text>\n";
   drawLegend(os, side_left, f.top + 4);
   drawTimings(os, d.tasks, side_left, f.top + 130, side_w);
-  drawErrorPlot(os, d.position_error, side_left, f.top + 130 + timings_h + 30, side_w, 110);
+  drawErrorPlot(os, d, side_left, error_top, side_w, error_h);
   os << "</svg>\n";
   return os.str();
 }

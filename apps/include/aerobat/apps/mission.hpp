@@ -16,6 +16,7 @@
 
 #include "aerobat/control/tvlqr_policy.hpp"
 #include "aerobat/mapping/mapping_options.hpp"
+#include "aerobat/estimation/estimator_options.hpp"
 #include "aerobat/middleware/task_config.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
 #include "aerobat/sim/airframe.hpp"
@@ -77,6 +78,12 @@ struct Mission {
   /// planner.prediction_s: perfect map prediction horizon (thesis §6.4.2), s; 0 = none.
   /// Default 0, except 0.1 s for horizon frontier_prediction (it plans on a predicted map).
   double prediction_s = 0.0;
+  /// estimation: block (S-UKF-LG and its front end); read and validated for every estimator,
+  /// used by `ukf`.
+  estimation::EstimatorOptions estimation;
+  /// planner.estimation_margin_m: added to the RRT and transcription clearance radii because
+  /// the plan is made around the estimate, not the true position (default 0; README).
+  double estimation_margin_m = 0.0;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
 
@@ -91,8 +98,9 @@ struct Mission {
   [[nodiscard]] std::string describe() const;
 };
 
-/// Default timing of each task on a 2-core machine (documented in the README).
-[[nodiscard]] middleware::TaskConfig defaultTaskConfig(const std::string& name);
+/// Default timing of each task on a 2-core machine (documented in the README). `estimator`
+/// selects the estimation task's default deadline (S-UKF-LG needs more than the baselines).
+[[nodiscard]] middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator = "truth");
 
 /// Load `path`, apply `sets` (`key.sub=value`, in order), validate, and resolve the world,
 /// airframe and trim. `seed_override` replaces the mission's seed when given.
