@@ -4,7 +4,7 @@ file(GLOB AEROBAT_APP_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
 list(REMOVE_ITEM AEROBAT_APP_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 aerobat_add_module(app
   SOURCES ${AEROBAT_APP_SRCS}
-  PUBLIC_DEPS aerobat::core aerobat::middleware aerobat::sim aerobat::estimation aerobat::mapping
+  PUBLIC_DEPS aerobat::core aerobat::middleware aerobat::dds aerobat::sim aerobat::estimation aerobat::mapping
               aerobat::planning aerobat::control
   PRIVATE_DEPS aerobat_opencv aerobat_octomap)
 

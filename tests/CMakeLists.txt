@@ -16,6 +16,8 @@ aerobat_add_test_dir(estimation LIBS aerobat::estimation aerobat::sim)
 aerobat_add_test_dir(mapping LIBS aerobat::mapping aerobat::sim aerobat_opencv aerobat_octomap)
 aerobat_add_test_dir(planning LIBS aerobat::planning aerobat::sim Ceres::ceres aerobat_ompl)
 aerobat_add_test_dir(control LIBS aerobat::control aerobat::sim Ceres::ceres)
+# DDS wrapper and loopback exchange (TopicMeter, the monitor's accounting, lives in aerobat::app).
+aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()

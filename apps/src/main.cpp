@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "aerobat/apps/cli.hpp"
+#include "aerobat/apps/monitor_command.hpp"
 #include "aerobat/apps/run_command.hpp"
 #include "aerobat/apps/tool_commands.hpp"
 #include "aerobat/core/config.hpp"
@@ -22,7 +23,8 @@ int main(int argc, char** argv) {
     if (command == "run") return runCommand(parseRunArgs(args));
     if (command == "render") return renderCommand(parseRenderArgs(args));
     if (command == "trim") return trimCommand(parseTrimArgs(args));
-    if (command == "campaign" || command == "monitor") {
+    if (command == "monitor") return monitorCommand(parseMonitorArgs(args));
+    if (command == "campaign") {
       std::fprintf(stderr, "aerobat: '%s' is not available in this version yet\n", command.c_str());
       return 2;
     }

@@ -92,6 +92,8 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.dds.enabled = dds.get<bool>("enabled", true);
   m.dds.domain = static_cast<int>(dds.getInt("domain", 0, 0, 232));
   m.dds.interface = dds.get<std::string>("interface", "lo");
+  m.dds.task_stats_hz = dds.getNumber("task_stats_hz", 2.0, 0.1, 100.0);
+  m.dds.map_hz = dds.getNumber("map_hz", 1.0, 0.1, 100.0);
   readTasks(root, m);
   // Aliases the thesis' vocabulary uses: planner.rate_hz and control.rate_hz set the task rates.
   for (const auto& [block, task] : {std::pair{"planner", "planning"}, std::pair{"control", "control"}}) {

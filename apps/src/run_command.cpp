@@ -51,6 +51,29 @@ class SignalGuard {
   struct sigaction old_term_ {};
 };
 
+/// The DDS bridge for this run, or null with the reason in `status` (DESIGN.md §6: a stack
+/// without DDS still flies and says so once).
+std::unique_ptr<DdsBridge> startDds(const Mission& mission, const RunArgs& args, std::string& status, bool& failed) {
+  failed = false;
+  if (args.no_dds) {
+    status = "off (--no-dds)";
+    return nullptr;
+  }
+  if (!mission.dds.enabled) {
+    status = "off (dds.enabled: false)";
+    return nullptr;
+  }
+  try {
+    auto bridge = std::make_unique<DdsBridge>(mission);
+    status = "on, " + bridge->describe();
+    return bridge;
+  } catch (const std::exception& e) {
+    status = std::string("unavailable (") + e.what() + "); flying without it";
+    failed = true;
+    return nullptr;
+  }
+}
+
 TimingHistogram histogramOf(const middleware::LatencyHistogram& h) {
   TimingHistogram out;
   for (std::size_t i = 0; i < middleware::LatencyHistogram::kBucketCount; ++i) {
@@ -82,7 +105,24 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   PlanningTask planning(mission, *channels);
   ControlTask control(mission, *channels);
   middleware::DeadlineMonitor monitor(*executor, mission.task("monitor"));
-  TelemetryTask telemetry(mission, *channels, *executor, monitor.events(), args.quiet);
+  std::string dds_status;
+  bool dds_failed = false;
+  auto dds = startDds(mission, args, dds_status, dds_failed);
+  TelemetryTask telemetry(mission, *channels, *executor, monitor.events(), args.quiet, std::move(dds));
+  if (dds_failed) {
+    core::Event e;
+    e.kind = core::EventKind::kDdsUnavailable;
+    e.setTask("telemetry");
+    e.setDetail(dds_status);
+    telemetry.addEvent(e);
+  }
+  if (!args.quiet) {
+    std::printf("  DDS: %s\n", dds_status.c_str());
+    std::printf("flying (%s clock)...\n", args.clock.c_str());
+    std::fflush(stdout);
+  } else if (dds_failed) {
+    std::fprintf(stderr, "aerobat: DDS %s\n", dds_status.c_str());
+  }
   // Tie order in lockstep = add order: the sim samples the world first, telemetry drains last.
   executor->add(sim);
   executor->add(estimation);
@@ -122,6 +162,7 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   s.tasks = executor->snapshots();
   for (std::size_t i = 0; i < executor->taskCount(); ++i) s.histograms.push_back(histogramOf(executor->stats(i).execTime()));
   s.setup_report = executor->setupReport();
+  s.dds_active = telemetry.ddsActive();
   summariseLog(telemetry.log(), s);
   if (log_out) *log_out = std::move(telemetry.log());
   return s;
@@ -138,8 +179,6 @@ int runCommand(const RunArgs& args) {
   }
   if (!args.quiet) {
     std::printf("%s", mission.describe().c_str());
-    std::printf("  DDS: off (not built into this version yet)\n");
-    std::printf("flying (%s clock)...\n", args.clock.c_str());
     std::fflush(stdout);
   }
   FlightLog log;

@@ -3,14 +3,18 @@
 namespace aerobat::apps {
 
 TelemetryTask::TelemetryTask(const Mission& mission, Channels& channels, const middleware::Executor& executor,
-                             middleware::DeadlineMonitor::EventQueue& monitor_events, bool quiet)
+                             middleware::DeadlineMonitor::EventQueue& monitor_events, bool quiet,
+                             std::unique_ptr<DdsBridge> dds)
     : middleware::Task(mission.task("telemetry")),
       mission_(mission),
       ch_(channels),
       executor_(executor),
       monitor_events_(monitor_events),
       quiet_(quiet),
-      next_print_(std::chrono::steady_clock::now() + std::chrono::seconds(1)) {
+      next_print_(std::chrono::steady_clock::now() + std::chrono::seconds(1)),
+      dds_(std::move(dds)),
+      stats_period_ns_(core::periodFromRateHz(mission.dds.task_stats_hz)),
+      map_period_ns_(core::periodFromRateHz(mission.dds.map_hz)) {
   const auto n = static_cast<std::size_t>(mission.time_limit_s * mission.task("sim").rateHz()) + 16;
   log_.truth.reserve(n);
   log_.estimates.reserve(n);
@@ -57,14 +61,48 @@ void TelemetryTask::printProgress() {
   std::fflush(stdout);
 }
 
+void TelemetryTask::publish(const Marks& from, core::TimeNs t_run_ns, bool force) {
+  if (!dds_) return;
+  dds_->setEpochNs(executor_.epochNs());
+  for (std::size_t i = from.truth; i < log_.truth.size(); ++i) dds_->publishTruth(log_.truth[i]);
+  for (std::size_t i = from.estimates; i < log_.estimates.size(); ++i) dds_->publishEstimate(log_.estimates[i]);
+  for (std::size_t i = from.commands; i < log_.commands.size(); ++i) dds_->publishCommand(log_.commands[i]);
+  for (std::size_t i = from.plans; i < log_.plans.size(); ++i) {
+    if (log_.plans[i]) dds_->publishPlan(*log_.plans[i]);
+  }
+  for (std::size_t i = from.events; i < log_.events.size(); ++i) dds_->publishEvent(log_.events[i]);
+  if (log_.map && (log_.map != published_map_ || t_run_ns >= next_map_ns_)) {
+    dds_->publishMap(*log_.map);
+    Eigen::Vector2d p_W = Eigen::Vector2d::Zero();
+    if (!log_.estimates.empty()) {
+      p_W = log_.estimates.back().x.segment<2>(core::sx::kPos);
+    } else if (!log_.truth.empty()) {
+      p_W = log_.truth.back().x.segment<2>(core::sx::kPos);
+    }
+    dds_->publishFrontiers(*log_.map, p_W);
+    published_map_ = log_.map;
+    next_map_ns_ = t_run_ns + map_period_ns_;
+  }
+  if (force || t_run_ns >= next_stats_ns_) {
+    dds_->publishTaskStats(executor_.snapshots(), t_run_ns);
+    // Keep the release grid; after a stall, restart it from now.
+    next_stats_ns_ += stats_period_ns_;
+    if (next_stats_ns_ <= t_run_ns) next_stats_ns_ = t_run_ns + stats_period_ns_;
+  }
+}
+
 void TelemetryTask::step(core::TimeNs t_release_ns) {
-  (void)t_release_ns;
+  last_release_ns_ = t_release_ns;
+  const Marks before = marks();
   drainAll();
+  publish(before, t_release_ns, false);
   printProgress();
 }
 
 void TelemetryTask::finish() {
+  const Marks before = marks();
   drainAll();  // everything the other tasks committed before they stopped
+  publish(before, last_release_ns_, true);
   log_.dropped_logs = ch_.truth_log.rejectedPushes() + ch_.estimate_log.rejectedPushes() +
                       ch_.command_log.rejectedPushes() + ch_.plan_log.rejectedPushes();
 }

@@ -49,6 +49,8 @@ struct DdsOptions {
   bool enabled = true;
   int domain = 0;
   std::string interface = "lo";  ///< network interface Cyclone DDS uses (DESIGN.md §6)
+  double task_stats_hz = 2.0;     ///< rate of aerobat/task_stats (DESIGN.md §6: 2 Hz)
+  double map_hz = 1.0;            ///< aerobat/map and aerobat/frontiers: on change and at least this often
 };
 
 struct Mission {

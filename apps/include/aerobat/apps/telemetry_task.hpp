@@ -1,8 +1,13 @@
 #pragma once
 /// \file telemetry_task.hpp
 /// The `telemetry` task (not real-time, DESIGN.md §4): drains every log channel and event
-/// queue into memory, prints one progress line per wall-clock second, and — from the DDS
-/// bridge, when it runs — publishes the topics. It is the only task that does I/O.
+/// queue into memory, prints one progress line per wall-clock second, and — through its
+/// DdsBridge, when DDS runs — publishes the topics of DESIGN.md §6: every truth, estimate,
+/// command and plan record it drains (so the state topics carry the producer's rate, in
+/// bursts of one telemetry period), every event as it arrives (deadline misses and
+/// overruns from the DeadlineMonitor, infeasible plans, collision, goal, ...), task
+/// statistics at dds.task_stats_hz and the map with its frontiers whenever a new snapshot
+/// arrives and at least at dds.map_hz. It is the only task that does I/O or calls DDS.
 /// Everything it collected is read by the run command after run() returns.
 
 #include <chrono>
@@ -10,6 +15,7 @@
 #include <vector>
 
 #include "aerobat/apps/channels.hpp"
+#include "aerobat/apps/dds_bridge.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/middleware/deadline_monitor.hpp"
 #include "aerobat/middleware/executor.hpp"
@@ -30,17 +36,32 @@ struct FlightLog {
 
 class TelemetryTask final : public middleware::Task {
  public:
-  /// `monitor_events` is the DeadlineMonitor's output queue (consumer: this task).
+  /// `monitor_events` is the DeadlineMonitor's output queue (consumer: this task). `dds`
+  /// (may be null: DDS off) is owned by the task and used only from its step()/finish().
   TelemetryTask(const Mission& mission, Channels& channels, const middleware::Executor& executor,
-                middleware::DeadlineMonitor::EventQueue& monitor_events, bool quiet);
+                middleware::DeadlineMonitor::EventQueue& monitor_events, bool quiet,
+                std::unique_ptr<DdsBridge> dds = nullptr);
   void step(core::TimeNs t_release_ns) override;
   void finish() override;
 
   /// After run() only.
   [[nodiscard]] FlightLog& log() noexcept { return log_; }
+  /// Main thread, before run(): an event raised while wiring the run (e.g. DDS unavailable).
+  void addEvent(const core::Event& e) { log_.events.push_back(e); }
+  /// True when the topics are being published.
+  [[nodiscard]] bool ddsActive() const noexcept { return dds_ != nullptr; }
 
  private:
+  /// Sizes of the log vectors before a drain: what lies past them is new.
+  struct Marks {
+    std::size_t truth = 0, estimates = 0, commands = 0, plans = 0, events = 0;
+  };
+  [[nodiscard]] Marks marks() const noexcept {
+    return {log_.truth.size(), log_.estimates.size(), log_.commands.size(), log_.plans.size(), log_.events.size()};
+  }
   void drainAll();
+  /// Publish everything drained since `from`; `force` publishes task stats regardless of rate.
+  void publish(const Marks& from, core::TimeNs t_run_ns, bool force);
   void printProgress();
 
   const Mission& mission_;
@@ -50,6 +71,10 @@ class TelemetryTask final : public middleware::Task {
   bool quiet_;
   FlightLog log_;
   std::chrono::steady_clock::time_point next_print_;
+  std::unique_ptr<DdsBridge> dds_;
+  core::TimeNs stats_period_ns_, map_period_ns_;
+  core::TimeNs next_stats_ns_ = 0, next_map_ns_ = 0, last_release_ns_ = 0;
+  MapPtr published_map_;  ///< the snapshot last published (kept alive so the comparison is sound)
 };
 
 }  // namespace aerobat::apps
