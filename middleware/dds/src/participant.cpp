@@ -23,7 +23,8 @@ DomainRegistry& registry() {
 }  // namespace
 
 std::string cycloneConfigXml(const std::string& interface_name) {
-  // Multicast is off on `lo`; Cyclone then discovers peers on the same host by unicast.
+  // `lo` has no multicast: Cyclone says so once on stderr and discovers peers on the same host
+  // by unicast. (Setting AllowMulticast=false instead stops that discovery: no peers left.)
   return "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"" + interface_name +
          "\"/></Interfaces></General></Domain></CycloneDDS>";
 }
