@@ -250,6 +250,7 @@ std::string Monitor::json(const char* type, double elapsed_s, double window_s, b
     w.field("received", static_cast<unsigned long long>(m.received()));
     w.field("rate_hz", whole_run ? m.meanRateHz() : m.windowRateHz(window_s));
     w.field("latency_p50_us", m.latencyUs(0.5, whole_run)).field("latency_p99_us", m.latencyUs(0.99, whole_run));
+    w.field("latency_max_us", m.latencyUs(1.0, whole_run));
     w.field("dropped", static_cast<unsigned long long>(m.dropped()));
     w.field("out_of_order", static_cast<unsigned long long>(m.outOfOrder()));
     if (s.watch) {

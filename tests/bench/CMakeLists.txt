@@ -10,3 +10,8 @@ foreach(src ${bench_srcs})
     Ceres::ceres aerobat_opencv aerobat_octomap aerobat_pcl aerobat_ompl
     benchmark::benchmark Threads::Threads)
 endforeach()
+# The latency-chain benchmark flies the whole stack in-process.
+if(TARGET bench_latency_chain)
+  target_link_libraries(bench_latency_chain PRIVATE aerobat::app)
+  target_compile_definitions(bench_latency_chain PRIVATE AEROBAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
