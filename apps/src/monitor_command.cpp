@@ -78,6 +78,7 @@ class Monitor {
       const dds_duration_t wait = std::min<core::TimeNs>(until_ns - now, 200 * core::kNsPerMs);
       (void)dds_waitset_wait(waitset_.get(), nullptr, 0, wait);
       takeAll();
+      updateWatchers();  // cheap once every state topic has its watcher
     }
     takeAll();
     updateWatchers();
