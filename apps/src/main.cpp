@@ -7,6 +7,7 @@
 
 #include "aerobat/apps/campaign_command.hpp"
 #include "aerobat/apps/cli.hpp"
+#include "aerobat/apps/monitor_command.hpp"
 #include "aerobat/apps/run_command.hpp"
 #include "aerobat/apps/tool_commands.hpp"
 #include "aerobat/core/config.hpp"
@@ -24,13 +25,10 @@ int main(int argc, char** argv) {
     if (command == "run") return runCommand(parseRunArgs(args));
     if (command == "render") return renderCommand(parseRenderArgs(args));
     if (command == "trim") return trimCommand(parseTrimArgs(args));
+    if (command == "monitor") return monitorCommand(parseMonitorArgs(args));
     if (command == "campaign") {
       // Runs are child processes of this very executable.
       return campaignCommand(parseCampaignArgs(args), std::filesystem::read_symlink("/proc/self/exe"));
-    }
-    if (command == "monitor") {
-      std::fprintf(stderr, "aerobat: '%s' is not available in this version yet\n", command.c_str());
-      return 2;
     }
     std::fprintf(stderr, "aerobat: unknown command '%s' (see aerobat --help)\n", command.c_str());
     return 2;
