@@ -18,7 +18,11 @@ constexpr int kUkfEstimationCpu = 1;
 middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator) {
   // Placement on 2 cores: CPU 0 runs the 100 Hz loop (sim, estimation, control); CPU 1 the
   // heavy, slower work (mapping, planning). Monitor and telemetry float. Priorities only take
-  // effect where SCHED_FIFO is permitted.
+  // effect where SCHED_FIFO is permitted. Control outranks the sim: the sim stands in for the
+  // physical world and renders stereo frames for 3-6 ms inside its cycle, which at a lower
+  // control priority delayed control past its 5 ms deadline in 28-31 % of ukf cycles. Running
+  // first at a shared release, control uses the previous cycle's estimate -- as in lockstep,
+  // where the estimate becomes visible at release + its deadline.
   using middleware::TaskConfig;
   if (name == "sim") return TaskConfig::make(name, 100.0, 10.0, 90, 0);
   if (name == "estimation") {
@@ -32,7 +36,7 @@ middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::str
   }
   if (name == "mapping") return TaskConfig::make(name, 20.0, 50.0, 50, 1);
   if (name == "planning") return TaskConfig::make(name, 5.0, 200.0, 40, 1);
-  if (name == "control") return TaskConfig::make(name, 100.0, 5.0, 80, 0);
+  if (name == "control") return TaskConfig::make(name, 100.0, 5.0, 95, 0);
   if (name == "monitor") return TaskConfig::make(name, 10.0, 100.0, 30, -1);
   if (name == "telemetry") return TaskConfig::make(name, 20.0, 50.0, 0, -1);
   throw ConfigError("unknown task '" + name + "'");
