@@ -16,40 +16,16 @@
 #include <yaml-cpp/yaml.h>
 
 #include "aerobat/core/config.hpp"
+#include "integration_support.hpp"
 
 namespace aerobat::apps {
 namespace {
 
-std::filesystem::path sourceDir() {
-  const char* d = std::getenv("AEROBAT_SOURCE_DIR");
-  return d ? std::filesystem::path(d) : std::filesystem::current_path();
-}
-
-std::string hallway() { return (sourceDir() / "config/missions/hallway.yaml").string(); }
-
-struct ProcResult {
-  int code = -1;
-  std::string out;
-};
-
-ProcResult runExe(const std::string& args) {
-  const std::string cmd = std::string(AEROBAT_EXE) + " " + args + " 2>&1";
-  ProcResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string readFile(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::sourceDir;
+using test::hallway;
+using test::ProcResult;
+using test::runExe;
+using test::readFile;
 
 CampaignArgs twoKeyArgs() {
   CampaignArgs a;

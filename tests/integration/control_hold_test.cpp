@@ -12,14 +12,12 @@
 #include "aerobat/core/rotation.hpp"
 #include "aerobat/sim/fixed_wing_dynamics.hpp"
 #include "aerobat/sim/integrator.hpp"
+#include "integration_support.hpp"
 
 namespace aerobat::apps {
 namespace {
 
-std::filesystem::path sourceDir() {
-  const char* d = std::getenv("AEROBAT_SOURCE_DIR");
-  return d ? std::filesystem::path(d) : std::filesystem::current_path();
-}
+using test::sourceDir;
 
 struct HoldResult {
   double cross_track_m = 0.0;  ///< lateral distance from the entry line at the end

@@ -20,28 +20,21 @@
 
 #include <gtest/gtest.h>
 
+#include "integration_support.hpp"
+
 extern char** environ;
 
 namespace {
 
+using aerobat::apps::test::sourceDir;
+using aerobat::apps::test::hallway;
+using aerobat::apps::test::readFile;
+
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-fs::path sourceDir() {
-  const char* d = std::getenv("AEROBAT_SOURCE_DIR");
-  return d ? fs::path(d) : fs::current_path();
-}
-std::string hallway() { return (sourceDir() / "config/missions/hallway.yaml").string(); }
-
 /// A unique-enough DDS domain for this test process (1..230; `salt` separates tests).
 int testDomain(int salt) { return 1 + static_cast<int>((getpid() * 7 + salt) % 230); }
-
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 /// A child process with stdout and stderr in files.
 struct Child {

@@ -13,15 +13,13 @@
 #include "aerobat/apps/run_command.hpp"
 #include "aerobat/apps/run_outputs.hpp"
 
+#include "integration_support.hpp"
+
 namespace aerobat::apps {
 namespace {
 
-std::filesystem::path sourceDir() {
-  const char* d = std::getenv("AEROBAT_SOURCE_DIR");
-  return d ? std::filesystem::path(d) : std::filesystem::current_path();
-}
-
-std::string hallway() { return (sourceDir() / "config/missions/hallway.yaml").string(); }
+using test::sourceDir;
+using test::hallway;
 
 RunArgs lockstep() {
   RunArgs args;

@@ -13,13 +13,12 @@
 #include "aerobat/apps/run_command.hpp"
 #include "aerobat/core/config.hpp"
 
+#include "integration_support.hpp"
+
 namespace aerobat::apps {
 namespace {
 
-std::filesystem::path sourceDir() {
-  const char* d = std::getenv("AEROBAT_SOURCE_DIR");
-  return d ? std::filesystem::path(d) : std::filesystem::current_path();
-}
+using test::sourceDir;
 
 std::filesystem::path hallway() { return sourceDir() / "config/missions/hallway.yaml"; }
 

@@ -10,15 +10,13 @@
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/core/config.hpp"
 
+#include "integration_support.hpp"
+
 namespace aerobat::apps {
 namespace {
 
-std::filesystem::path sourceDir() {
-  const char* d = std::getenv("AEROBAT_SOURCE_DIR");
-  return d ? std::filesystem::path(d) : std::filesystem::current_path();
-}
-
-std::string hallway() { return (sourceDir() / "config/missions/hallway.yaml").string(); }
+using test::sourceDir;
+using test::hallway;
 
 /// The ConfigError message of loading the hallway with `sets`, or "" when it loads.
 std::string loadError(const std::vector<std::string>& sets) {

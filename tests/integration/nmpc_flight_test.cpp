@@ -7,13 +7,12 @@
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/run_command.hpp"
 
+#include "integration_support.hpp"
+
 namespace aerobat::apps {
 namespace {
 
-std::filesystem::path sourceDir() {
-  const char* d = std::getenv("AEROBAT_SOURCE_DIR");
-  return d ? std::filesystem::path(d) : std::filesystem::current_path();
-}
+using test::sourceDir;
 
 TEST(NmpcFlight, KnownMapHallwayReachesTheGoal) {
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {}, 1);
