@@ -130,8 +130,11 @@ void RealtimeExecutor::run(core::TimeNs duration_ns) {
   // Wait for the duration or a stop request; the task threads end on their own at the
   // duration (their next release would be at or after it).
   while (!stopRequested() && clock_.now() < duration_ns) {
+    // now_ns is negative until the epoch: with an unbounded run (duration = max) duration - now
+    // would overflow, so it is only formed within one poll interval of the end.
     const core::TimeNs now_ns = clock_.now();
-    sleepUntilAbs(clock_.epochNs() + now_ns + std::min(duration_ns - now_ns, options_.stop_poll_ns));
+    const bool near_end = now_ns >= duration_ns - options_.stop_poll_ns;
+    sleepUntilAbs(clock_.epochNs() + now_ns + (near_end ? duration_ns - now_ns : options_.stop_poll_ns));
   }
   for (auto& t : threads) t.join();
   finishAll();
