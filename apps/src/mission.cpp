@@ -72,6 +72,7 @@ void readMapping(const ConfigNode& root, Mission& m) {
   m.mapping = mapping::MappingOptions::fromConfig(root.child("mapping"));
   m.nmpc.frontier.search = m.mapping.frontier;
   const ConfigNode planner = root.child("planner");
+  m.nmpc.frontier.max_horizon_s = planner.getNumber("frontier_max_horizon_s", 1.5, 0.0, 10.0);
   const bool frontier_prediction = m.nmpc.geometry.horizon.method == planning::HorizonMethod::kFrontierPrediction;
   m.prediction_s = planner.getNumber("prediction_s", frontier_prediction ? 0.1 : 0.0, 0.0, 2.0);
   // Unknown space counts as free for the RRT: a single tree picks its exit from the known
@@ -84,6 +85,8 @@ void readMapping(const ConfigNode& root, Mission& m) {
     if (!planner.has("rrt_unknown_weight")) m.nmpc.rrt_unknown_weight = 2.0;
     if (!planner.has("reuse_rrt_path")) m.nmpc.reuse_rrt_path = false;
   }
+  // A known map has no unknown cells: the known-space field would equal the map's own.
+  if (m.map != "observed") m.nmpc.known_space = false;
   if (m.prediction_s > 0.0 && m.map != "observed") {
     planner.fail("prediction_s", "map prediction needs map: observed (got map: " + m.map + ")");
   }

@@ -1,6 +1,9 @@
 #include "aerobat/apps/planning_task.hpp"
 
+#include <optional>
+
 #include "aerobat/apps/mapping_task.hpp"
+#include "aerobat/planning/known_space.hpp"
 #include "aerobat/sim/camera_rig.hpp"
 
 namespace aerobat::apps {
@@ -63,6 +66,14 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
     frontier_search_.find(map_->grid(), est.value.x.segment<2>(core::sx::kPos), *frontiers);
     req.frontiers = std::move(frontiers);
   }
+  // The current map's known free space (not the prediction's: thesis §6.4.3 plans only
+  // within the known map), around the vehicle's position.
+  std::optional<mapping::DistanceField2D> known_field;
+  if (mission_.nmpc.known_space && !map_->grid().empty()) {
+    known_field.emplace(planning::knownSpaceField(map_->grid(), est.value.x.segment<2>(core::sx::kPos),
+                                                  mission_.nmpc.known_space_footprint_m));
+    req.known_field = &*known_field;
+  }
   req.previous = last_.get();
   req.command.policy = in_use_ ? in_use_.get() : nullptr;
   req.command.held_input = mission_.trim.u;
@@ -77,6 +88,14 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   rec->cycle_ms = result->timings.total_ms;
   rec->max_defect = result->transcription.max_defect;
   rec->max_obstacle_violation_m = result->transcription.max_violation_m;
+  rec->rrt_ms = result->timings.rrt_ms;
+  rec->rrt_reused = result->rrt_reused;
+  rec->start_W = result->start_state.head<3>();
+  rec->horizon_W = result->horizon.p_W;
+  rec->horizon_speed_mps = result->horizon.v_W.norm();
+  rec->horizon_rule = planning::horizonRuleName(result->horizon.rule);
+  rec->iterations = result->transcription.iterations;
+  rec->failure = result->failure;
   rec->rrt_path = result->rrt_path;
   rec->smoothed_path = result->smoothed_samples;
   if (result->feasible) rec->trajectory = result->trajectory;

@@ -102,6 +102,25 @@ void writeTimingCsv(const std::filesystem::path& p, const RunSummary& s) {
   }
 }
 
+/// plans.csv: one row per planning cycle (what it started from, where its horizon was, how
+/// the solve went), so a failed flight can be read cycle by cycle.
+void writePlansCsv(const std::filesystem::path& p, const FlightLog& log) {
+  auto f = openOut(p);
+  f << "t,seq,feasible,start_x,start_y,start_z,horizon_rule,horizon_x,horizon_y,horizon_z,horizon_speed_mps,"
+       "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure\n";
+  for (const auto& pr : log.plans) {
+    std::string failure = pr->failure;
+    for (char& c : failure) {
+      if (c == ',' || c == '\n' || c == '"') c = ';';
+    }
+    f << core::nsToSeconds(pr->header.t_sample_ns) << "," << pr->header.seq << "," << (pr->feasible ? 1 : 0) << ","
+      << pr->start_W.x() << "," << pr->start_W.y() << "," << pr->start_W.z() << "," << pr->horizon_rule << ","
+      << pr->horizon_W.x() << "," << pr->horizon_W.y() << "," << pr->horizon_W.z() << "," << pr->horizon_speed_mps
+      << "," << (pr->rrt_reused ? 1 : 0) << "," << pr->rrt_ms << "," << pr->solve_ms << "," << pr->cycle_ms << ","
+      << pr->iterations << "," << pr->max_defect << "," << pr->max_obstacle_violation_m << "," << failure << "\n";
+  }
+}
+
 void writeEventsJsonl(const std::filesystem::path& p, const FlightLog& log) {
   auto f = openOut(p);
   for (const auto& e : log.events) {
@@ -337,6 +356,7 @@ void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, c
   writeTrajectoryCsv(dir / "trajectory.csv", log);
   writeTimingCsv(dir / "timing.csv", summary);
   writeEventsJsonl(dir / "events.jsonl", log);
+  writePlansCsv(dir / "plans.csv", log);
   writeMapBt(dir / "map.bt", mission, log);
   openOut(dir / "report.svg") << renderReportSvg(reportData(mission, log, summary));
 }

@@ -16,10 +16,16 @@ HorizonPoint FrontierMidpointSelector::select(const TimedPath& path, const Horiz
     const Eigen::Vector2d d = path.positionAt(c.t_s).head<2>() - p0;
     if (d.norm() < 1e-6) return false;
     const Eigen::Vector2d mean = frontiers.groups[static_cast<std::size_t>(c.group)].mean_W;
+    if (context.chosen_group != mapping::FrontierSet::kNoGroup && c.group != context.chosen_group) return false;
     return (mean - p0).dot(d.normalized()) >= options_.min_midpoint_ahead_m;
   };
   const std::optional<FrontierCrossing> x = findFrontierCrossing(path, *grid, frontiers, options_, ahead);
   if (!x) return time_.select(path, context);  // Algorithm 3: no intersection → time horizon
+  if (options_.max_horizon_s > 0.0 && x->t_s > options_.max_horizon_s) {
+    HorizonContext capped = context;
+    capped.time_horizon_s = options_.max_horizon_s;
+    return time_.select(path, capped);
+  }
 
   const mapping::FrontierGroup& g = frontiers.groups[static_cast<std::size_t>(x->group)];
   Eigen::Vector2d target = g.mean_W;

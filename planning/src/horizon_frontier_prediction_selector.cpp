@@ -11,8 +11,16 @@ HorizonPoint FrontierPredictionSelector::select(const TimedPath& path, const Hor
   const mapping::OccupancyGrid2D* grid = currentGrid(context);
   if (grid == nullptr || grid->empty() || path.empty()) return time_.select(path, context);
   const mapping::FrontierSet& frontiers = frontiersFor(context, *grid, search_, own_);
-  const std::optional<FrontierCrossing> x = findFrontierCrossing(path, *grid, frontiers, options_);
+  const auto chosen = [&](const FrontierCrossing& c) {
+    return context.chosen_group == mapping::FrontierSet::kNoGroup || c.group == context.chosen_group;
+  };
+  const std::optional<FrontierCrossing> x = findFrontierCrossing(path, *grid, frontiers, options_, chosen);
   if (!x) return time_.select(path, context);
+  if (options_.max_horizon_s > 0.0 && x->t_s > options_.max_horizon_s) {
+    HorizonContext capped = context;
+    capped.time_horizon_s = options_.max_horizon_s;
+    return time_.select(path, capped);
+  }
 
   HorizonPoint hp;
   hp.t_s = x->t_s;

@@ -64,6 +64,11 @@ bool betterPath(const RrtResult& a, const RrtResult& b, const mapping::Occupancy
   return pathCost(a.waypoints, grid, unknown_weight) < pathCost(b.waypoints, grid, unknown_weight);
 }
 
+/// The obstacle field of the transcription and the horizon state (PlanRequest::known_field).
+const mapping::DistanceField2D* obstacleField(const PlanRequest& request) {
+  return request.known_field != nullptr ? request.known_field : &request.map->distanceField();
+}
+
 }  // namespace
 
 NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core::ConfigNode& control) {
@@ -75,6 +80,12 @@ NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core:
   o.latency_s = planner.getNumber("latency_s", d.latency_s, 0.0, 10.0);
   o.reuse_rrt_path = planner.get<bool>("reuse_rrt_path", d.reuse_rrt_path);
   o.altitude_band = planner.get<bool>("altitude_band", d.altitude_band);
+  o.known_space = planner.get<bool>("known_space", o.geometry.horizon.method != HorizonMethod::kTime);
+  const bool frontier_method = o.geometry.horizon.method != HorizonMethod::kTime;
+  const std::string choice = planner.getEnum("frontier_choice", frontier_method ? "cost" : "rrt", {"rrt", "cost"});
+  o.frontier_cost_choice = frontier_method && choice == "cost";
+  o.known_space_footprint_m =
+      planner.getNumber("known_space_footprint_m", d.known_space_footprint_m, 0.0, 5.0);
   o.rrt_attempts = static_cast<int>(planner.getInt("rrt_attempts", d.rrt_attempts, 1, 64));
   o.rrt_unknown_weight = planner.getNumber("rrt_unknown_weight", d.rrt_unknown_weight, 1.0, 100.0);
   return o;
@@ -84,7 +95,8 @@ std::string NmpcOptions::describe() const {
   std::ostringstream os;
   os << geometry.describe() << transcription.describe() << tvlqr.describe() << "nmpc: latency " << latency_s
      << " s, control period " << control_period_s << " s, RRT path reuse " << (reuse_rrt_path ? "on" : "off")
-     << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
+     << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", known space " << (known_space ? "on" : "off") << " (footprint " << known_space_footprint_m << " m)"
+     << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
   return os.str();
 }
 
@@ -98,7 +110,8 @@ NmpcPlanner::NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions&
                      bandedTranscription(options, options.transcription.obstacle_radius_m > 0.0
                                                       ? options.transcription.obstacle_radius_m
                                                       : airframe.collision_radius_m)),
-      tvlqr_(options.tvlqr) {
+      tvlqr_(options.tvlqr),
+      chooser_(FrontierChoiceOptions{options.geometry.rrt.radius_m}) {
   const auto& lim = airframe.limits;
   for (double v = lim.speed_min_mps; v <= lim.speed_max_mps + 1e-9; v += kTrimStep_mps) {
     sim::TrimResult t = sim::trimLevelFlight(airframe, v);
@@ -211,9 +224,25 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
     if (grad.norm() < 1e-9) break;
     p_rrt.head<2>() += (rrt_.requiredClearance(field) - d + kClearanceMargin_m) * grad.normalized();
   }
-  RrtResult rrt = rrt_.plan(p_rrt, request.goal_W, field);
+  // frontier_choice cost: grow the RRT to the chosen frontier's target cell instead of the goal.
+  Eigen::Vector3d rrt_goal = request.goal_W;
+  if (options_.frontier_cost_choice && request.frontiers) {
+    const double yaw = res.start_state[core::sx::kEuler + 2];
+    res.frontier_choice = chooser_.choose(request.map->grid(), field, *request.frontiers, p_start.head<2>(),
+                                          Eigen::Vector2d(std::cos(yaw), std::sin(yaw)), request.goal_W.head<2>());
+    if (res.frontier_choice) {
+      // Aim at the middle of the frontier (its cell nearest the mean) when the RRT may end
+      // there, else at the chooser's least-cost cell.
+      const mapping::FrontierGroup& g = request.frontiers->groups[static_cast<std::size_t>(res.frontier_choice->group)];
+      const Eigen::Vector2d mid = request.map->grid().cellCenter(g.nearest_to_mean);
+      rrt_goal.head<2>() = rrt_.isValid(Eigen::Vector3d(mid.x(), mid.y(), rrt_goal.z()), field)
+                               ? mid
+                               : res.frontier_choice->target_W;
+    }
+  }
+  RrtResult rrt = rrt_.plan(p_rrt, rrt_goal, field);
   for (int k = 1; k < options_.rrt_attempts; ++k) {
-    RrtResult other = rrt_.plan(p_rrt, request.goal_W, field);
+    RrtResult other = rrt_.plan(p_rrt, rrt_goal, field);
     if (betterPath(other, rrt, request.map->grid(), options_.rrt_unknown_weight)) rrt = std::move(other);
   }
   res.rrt_status = rrt.status;
@@ -239,9 +268,32 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
   ctx.time_horizon_s = options_.geometry.horizon.time_horizon_s;
   ctx.p_vehicle_W = res.start_state.head<3>();
   ctx.t_now_ns = request.t_now_ns;
+  if (res.frontier_choice) ctx.chosen_group = res.frontier_choice->group;
   res.horizon = horizon_->select(path, ctx);
-  res.x_final = horizonState(res.horizon, res.start_state, &request.map->distanceField());
+  if (request.known_field != nullptr) clipToKnownSpace(path, *request.known_field, res.horizon);
+  res.x_final = horizonState(res.horizon, res.start_state, obstacleField(request));
   return path;
+}
+
+void NmpcPlanner::clipToKnownSpace(const TimedPath& path, const mapping::DistanceField2D& known,
+                                   HorizonPoint& hp) const {
+  // Off-path points (a frontier midpoint) are pushed inward by horizonState instead.
+  if (hp.rule == HorizonRule::kFrontierMidpoint) return;
+  const double need = transcription_.obstacleRadius() + kClearanceMargin_m;
+  if (known.distance(hp.p_W.head<2>()) >= need) return;
+  // The first sample along the path that leaves known space; the horizon goes just before it.
+  const auto& samples = path.samples();
+  std::size_t last_good = 0;
+  for (std::size_t i = 0; i < samples.size() && samples[i].t_s <= hp.t_s; ++i) {
+    if (known.distance(samples[i].p_W.head<2>()) < need) break;
+    last_good = i;
+  }
+  const double t = samples.empty() ? 0.0 : samples[last_good].t_s;
+  hp.t_s = t;
+  hp.p_W = path.positionAt(t);
+  hp.v_W = path.velocityAt(t);
+  hp.s_m = path.sAt(t);
+  hp.clipped_to_known = true;
 }
 
 PlanResult NmpcPlanner::plan(const PlanRequest& request) {
@@ -291,7 +343,7 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   problem.x_initial = res.start_state;
   problem.x_final = res.x_final;
   problem.u_guess = trimAt(res.horizon.v_W.norm()).u;
-  problem.field = &request.map->distanceField();
+  problem.field = obstacleField(request);
   const int n = transcription_.options().knots;
   // Cold-start guide: the path up to the horizon's time on it. A frontier midpoint lies off the
   // path (the mean of the frontier the path crosses): the guide continues in a straight line

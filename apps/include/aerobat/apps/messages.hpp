@@ -4,6 +4,7 @@
 /// Fixed-size ones travel by value; big or shared ones as std::shared_ptr<const T>.
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,6 +48,14 @@ struct PlanRecord {
   double cycle_ms = 0.0;      ///< whole planning cycle
   double max_defect = 0.0;
   double max_obstacle_violation_m = 0.0;
+  double rrt_ms = 0.0;              ///< RRT phase (or the fast path's check)
+  bool rrt_reused = false;          ///< the previous cycle's path was reused
+  Eigen::Vector3d start_W = Eigen::Vector3d::Zero();    ///< predicted start position
+  Eigen::Vector3d horizon_W = Eigen::Vector3d::Zero();  ///< horizon point (before clearance push)
+  double horizon_speed_mps = 0.0;
+  std::string horizon_rule;         ///< planning::horizonRuleName
+  int iterations = 0;               ///< transcription solver iterations
+  std::string failure;              ///< why the cycle was infeasible (empty when feasible)
   std::vector<Eigen::Vector3d> rrt_path;
   std::vector<Eigen::Vector3d> smoothed_path;  ///< sampled
   core::Trajectory trajectory;                 ///< empty when the cycle produced none

@@ -17,7 +17,10 @@
 /// being tracked (or, before the first plan, straight ahead at the estimated velocity) against
 /// the *true world*, merged into a copy of the current grid; the RRT, the time horizon and the
 /// transcription then use the predicted map, the frontier selectors the current map's
-/// frontiers (§6.4.3). Holding the true world in the planning task exists only for this
+/// frontiers (§6.4.3). With planner.known_space (default for the frontier methods) the task
+/// also builds, once per cycle, the current map's known-space field (unknown = obstacle, the
+/// vehicle's footprint free; planning/known_space.hpp) for the transcription, so frontier
+/// trajectories stay in space the sensor has seen free. Holding the true world in the planning task exists only for this
 /// experiment (the thesis' stand-in for a learned map predictor); nothing else here reads it.
 
 #include <memory>

@@ -25,6 +25,10 @@ struct FrontierHorizonOptions {
   /// sensor's field of view leaves frontier groups beside and behind the vehicle (the edges of
   /// the first scans' fan); their mean as a horizon point would turn the vehicle around.
   double min_midpoint_ahead_m = 1.0;
+  /// A crossing further along the path than this (s) is too far for one transcription: the
+  /// horizon is then the point this far along the path towards it (rule time_horizon), which
+  /// lies in the known space the path runs through. 0 = no cap (thesis Algorithm 3).
+  double max_horizon_s = 0.0;
 };
 
 }  // namespace aerobat::planning

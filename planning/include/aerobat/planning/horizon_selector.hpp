@@ -37,6 +37,9 @@ struct HorizonPoint {
   double t_s = 0.0;                               ///< time along the path
   double s_m = 0.0;                               ///< arc length along the path
   HorizonRule rule = HorizonRule::kTimeHorizon;
+  /// The selected point lay outside known free space and was moved back along the path to
+  /// the last point inside it (NmpcPlanner, with PlanRequest::known_field).
+  bool clipped_to_known = false;
 };
 
 /// Everything a selector may look at besides the path.
@@ -53,6 +56,10 @@ struct HorizonContext {
   double time_horizon_s = 1.0;                       ///< T_H
   Eigen::Vector3d p_vehicle_W = Eigen::Vector3d::Zero();  ///< current (predicted) vehicle position
   core::TimeNs t_now_ns = 0;                         ///< planning cycle time (monotonic ns)
+  /// The frontier group the planner chose to fly to (FrontierChooser; index into
+  /// `frontiers`), or kNoGroup. When set, the frontier selectors take only a crossing of
+  /// that group (else they fall back to the time horizon).
+  std::int32_t chosen_group = mapping::FrontierSet::kNoGroup;
 };
 
 class HorizonSelector {

@@ -43,6 +43,10 @@
 /// rock), so the comparison weights the unknown stretches (rrt_unknown_weight): of two ways
 /// on, the one that runs longer through space already seen free wins.
 ///
+/// Known space (PlanRequest::known_field, the frontier methods): the RRT still plans through
+/// unknown space as free — it only chooses the way on and so the frontier — but the
+/// transcription, its end box and the horizon point live in the known-space field.
+///
 /// Determinism: the RRT draws from its own stream of the run seed; with rrt_time_cap_ms = 0
 /// and max_solve_ms = 0 the same sequence of requests to planners built with the same seed
 /// gives bit-identical results (the per-phase timings aside).
@@ -50,6 +54,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,6 +67,7 @@
 #include "aerobat/core/trajectory.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
 #include "aerobat/planning/direct_transcription.hpp"
+#include "aerobat/planning/frontier_choice.hpp"
 #include "aerobat/planning/g2cbs_smoother.hpp"
 #include "aerobat/planning/horizon_frontier_options.hpp"
 #include "aerobat/planning/horizon_selector.hpp"
@@ -89,6 +95,18 @@ struct NmpcOptions {
   /// planner.rrt_unknown_weight: in the best-of-N comparison, a metre of path over unknown
   /// cells counts this many metres (1 = plain length).
   double rrt_unknown_weight = 1.0;
+  /// planner.known_space: build PlanRequest::known_field (the planning task does) so the
+  /// trajectory stays in known free space. Default: on for the frontier horizon methods (the
+  /// thesis' point of them, §6.4.1), off for `time`.
+  bool known_space = false;
+  /// planner.known_space_footprint_m: unknown cells this close to the vehicle count as free
+  /// in the known-space field (see known_space.hpp).
+  double known_space_footprint_m = 0.8;
+  /// planner.frontier_choice: how a frontier method picks its frontier. `rrt` (thesis
+  /// Algorithm 3): the first frontier the RRT to the goal crosses. `cost` (default for the
+  /// frontier methods): the FrontierChooser's least-cost group, with hysteresis; the RRT is
+  /// grown to its target cell (frontier_choice.hpp).
+  bool frontier_cost_choice = false;
   bool altitude_band = false;     ///< planner.altitude_band: keep the trajectory in [z_min_m, z_max_m] too
   double goal_tolerance_m = 0.5;  ///< the path's end counts as the goal within this (mission goal)
   double control_period_s = 0.01;  ///< control task period (its rate), for the start prediction
@@ -121,6 +139,9 @@ struct PlanResult {
   std::vector<Eigen::Vector3d> rrt_path;         ///< RRT waypoints (start first)
   RrtStatus rrt_status = RrtStatus::kFailed;
   bool rrt_reused = false;                       ///< fast path: previous cycle's path reused
+  /// frontier_choice cost: the chosen group and the RRT's target (else group kNoGroup and
+  /// the RRT went to the goal).
+  std::optional<FrontierChoice> frontier_choice;
   std::vector<Eigen::Vector3d> smoothed_samples;  ///< smoothed path, every ~0.2 m
   HorizonPoint horizon;
   core::StateVector x_final = core::StateVector::Zero();  ///< centre of the final box
@@ -147,6 +168,13 @@ struct PlanRequest {
   /// `map` is a predicted one, and this cycle's frontier groups (null: they search).
   const mapping::OccupancyGrid2D* current_grid = nullptr;
   std::shared_ptr<const mapping::FrontierSet> frontiers;
+  /// Known-space obstacle field (knownSpaceField(): unknown = obstacle) for the frontier
+  /// methods. When set, the transcription's obstacle constraint and the horizon state use it
+  /// instead of `map`'s field, and a horizon point on the path that lies outside known free
+  /// space is moved back along the path to the last point at least r inside it, so the
+  /// trajectory stays where the sensor has seen free space (thesis §6.4.1). The RRT keeps
+  /// `map`'s field. Null: `map`'s field throughout. Must outlive plan().
+  const mapping::DistanceField2D* known_field = nullptr;
 };
 
 class NmpcPlanner {
@@ -179,6 +207,9 @@ class NmpcPlanner {
                                                           const Eigen::Vector3d& start) const;
   /// t_now + latency, moved forward to the previous trajectory's next knot when warm starting.
   [[nodiscard]] core::TimeNs startTime(core::TimeNs t_now_ns, const core::Trajectory* previous) const;
+  /// Move an on-path horizon point that lies closer than r to the known field's obstacles
+  /// back along `path` to the last sample at least r (plus a margin) inside known space.
+  void clipToKnownSpace(const TimedPath& path, const mapping::DistanceField2D& known, HorizonPoint& hp) const;
   [[nodiscard]] bool segmentValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                   const mapping::DistanceField2D& field) const;
 
@@ -190,6 +221,7 @@ class NmpcPlanner {
   DirectTranscription transcription_;
   control::TvlqrSolver tvlqr_;
   std::vector<sim::TrimResult> trims_;  ///< ascending speed
+  FrontierChooser chooser_;
   std::uint64_t seq_ = 0;
 };
 

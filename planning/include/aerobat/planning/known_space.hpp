@@ -1,0 +1,31 @@
+#pragma once
+/// \file known_space.hpp
+/// The obstacle field of the frontier methods (thesis §6.4.1: "trajectories planned to the
+/// frontier midpoints will be completely contained within known regions of the map"): the
+/// distance field of the current grid with unknown cells counted as obstacles, so the
+/// transcription's d(x) ≥ r keeps every knot at least r inside space the sensor has seen free.
+///
+/// The vehicle's own surroundings are the one exception. A forward-looking sensor has not seen
+/// the cells beside and behind the vehicle at launch (a 60° LIDAR fan starts at its apex), so
+/// with unknown = obstacle the start state itself would violate the constraint. Cells within
+/// `footprint_m` of the vehicle count as free: it is flying there. Farther cells keep what the
+/// sensor says.
+
+#include <Eigen/Core>
+
+#include "aerobat/mapping/distance_field.hpp"
+#include "aerobat/mapping/occupancy_grid.hpp"
+
+namespace aerobat::planning {
+
+/// `grid` with the unknown cells within `footprint_m` of `p_vehicle_W` set free (free and
+/// occupied cells are kept as they are).
+[[nodiscard]] mapping::OccupancyGrid2D withVehicleFootprint(const mapping::OccupancyGrid2D& grid,
+                                                            const Eigen::Vector2d& p_vehicle_W, double footprint_m);
+
+/// Distance field of withVehicleFootprint(grid, ...) with unknown cells as obstacles.
+/// ~2 ms for 500 × 400 cells (one cv::distanceTransform pair).
+[[nodiscard]] mapping::DistanceField2D knownSpaceField(const mapping::OccupancyGrid2D& grid,
+                                                       const Eigen::Vector2d& p_vehicle_W, double footprint_m);
+
+}  // namespace aerobat::planning
