@@ -110,15 +110,20 @@ WallAgreement wallAgreement(const Mission& m, const FlightLog& log, double tol_m
   return a;
 }
 
+/// One quiet lockstep flight of `m`, its log kept.
+RunSummary flyLockstep(const Mission& m, FlightLog& log) {
+  RunArgs args;
+  args.clock = "lockstep";
+  args.quiet = true;
+  return flyMission(m, args, &log);
+}
+
 TEST(MappingFlight, LidarFrontierMidpointHallwayReachesTheGoal) {
   // Seed 2: one of the seeds this method reaches the goal with (not all do yet: see README,
   // Table 6.1); the test guards the closed loop, not the success rate.
   const Mission m = loadMission(hallway(), {"map=observed", "sensor=lidar", "planner.horizon=frontier_midpoint"}, 2);
-  RunArgs args;
-  args.clock = "lockstep";
-  args.quiet = true;
   FlightLog log;
-  const RunSummary s = flyMission(m, args, &log);
+  const RunSummary s = flyLockstep(m, log);
   EXPECT_EQ(s.outcome, "reached");
   EXPECT_TRUE(s.success);
   EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m);
@@ -134,15 +139,28 @@ TEST(MappingFlight, LidarFrontierMidpointHallwayReachesTheGoal) {
   EXPECT_GE(a.near_wall, a.occupied * 98 / 100) << "LIDAR endpoints land on the true walls";
 }
 
+TEST(MappingFlight, LidarFrontierMidpointFindsTheWayRoundAThickWall) {
+  // u_turn: the goal lies 7 m south of the start, behind a 3.5 m wall the forward sensor
+  // cannot see. Through unknown space counted as free the RRT to the goal cuts through that
+  // wall or turns back behind the start; with the thesis' choice (frontier_choice rrt) this
+  // flight collided on all of seeds 1-10. The cost chooser keeps to the corridor, and the
+  // known-space field keeps every plan in seen free space.
+  const Mission m = loadMission((sourceDir() / "config/missions/u_turn.yaml").string(),
+                                {"map=observed", "sensor=lidar", "planner.horizon=frontier_midpoint"}, 1);
+  ASSERT_TRUE(m.nmpc.known_space);
+  ASSERT_TRUE(m.nmpc.frontier_cost_choice);
+  FlightLog log;
+  const RunSummary s = flyLockstep(m, log);
+  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m);
+}
+
 TEST(MappingFlight, StereoObservedMapHasOccupiedCellsAtTheTrueWalls) {
   // A short flight down the first straight and into the first corner: enough frames for a map.
   const Mission m = loadMission(
       hallway(), {"map=observed", "sensor=stereo", "planner.horizon=frontier_midpoint", "time_limit_s=5"}, 1);
-  RunArgs args;
-  args.clock = "lockstep";
-  args.quiet = true;
   FlightLog log;
-  const RunSummary s = flyMission(m, args, &log);
+  const RunSummary s = flyLockstep(m, log);
   EXPECT_NE(s.outcome, "collided");
   EXPECT_GE(s.map_updates, static_cast<long long>(10.0 * s.flight_time_s));
   ASSERT_TRUE(log.map);
