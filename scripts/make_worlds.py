@@ -199,7 +199,19 @@ def worlds():
         "S-bend: right, then left.",
         (5.0, 17.65, 1.5, 0.0), (33.0, 4.65, 1.5), w)
     s_bend.place_wall_landmarks(seed=5)
-    return [hallway, straight, zigzag, u_turn, s_bend]
+    w = 4.0
+    circuit = World(
+        "circuit", 60.0, 40.0,
+        [(6.0, 2.0, 58.0, 2.0 + w),          # south side, east
+         (58.0 - w, 2.0, 58.0, 38.0),        # east side, north
+         (2.0, 38.0 - w, 58.0, 38.0),        # north side, west
+         (2.0, 6.0, 2.0 + w, 38.0)],         # west side, south to a dead end short of the start
+        "Circuit: four left corners round a 50 m x 30 m block, 4 m corridors; the goal lies 7 m "
+        "from the start behind rock, so the way there is the whole lap (~165 m, 30+ s): the "
+        "sustained real-time flight of the default mission.",
+        (9.0, 4.0, 1.5, 0.0), (4.0, 9.0, 1.5), w)
+    circuit.place_wall_landmarks(seed=6)
+    return [hallway, straight, zigzag, u_turn, s_bend, circuit]
 
 
 def main():

@@ -73,6 +73,7 @@ void readMapping(const ConfigNode& root, Mission& m) {
   m.nmpc.frontier.search = m.mapping.frontier;
   const ConfigNode planner = root.child("planner");
   m.nmpc.frontier.max_horizon_s = planner.getNumber("frontier_max_horizon_s", 1.5, 0.0, 10.0);
+  m.nmpc.frontier.approach_time_s = planner.getNumber("frontier_approach_time_s", 0.8, 0.0, 10.0);
   const bool frontier_prediction = m.nmpc.geometry.horizon.method == planning::HorizonMethod::kFrontierPrediction;
   m.prediction_s = planner.getNumber("prediction_s", frontier_prediction ? 0.1 : 0.0, 0.0, 2.0);
   // Unknown space counts as free for the RRT: a single tree picks its exit from the known
@@ -84,6 +85,11 @@ void readMapping(const ConfigNode& root, Mission& m) {
     if (!planner.has("rrt_attempts")) m.nmpc.rrt_attempts = 8;
     if (!planner.has("rrt_unknown_weight")) m.nmpc.rrt_unknown_weight = 2.0;
     if (!planner.has("reuse_rrt_path")) m.nmpc.reuse_rrt_path = false;
+    // A map that grows moves the horizon by metres between cycles, so cold starts are common:
+    // they take 40–55 LM iterations (measured on stereo hallway launches), more than the 4 × 15
+    // a known map needs. Every horizon method gets the same budget; planner.max_iterations: 15
+    // is the thesis-like cap (README, Table 6.1).
+    if (!planner.has("max_iterations")) m.nmpc.transcription.max_iterations = 32;
   }
   // A known map has no unknown cells: the known-space field would equal the map's own.
   if (m.map != "observed") m.nmpc.known_space = false;

@@ -69,6 +69,12 @@ std::optional<FrontierChoice> FrontierChooser::choose(const mapping::OccupancyGr
   // D: from the vehicle over known free cells with clearance.
   dijkstra(grid, grid.worldToCell(p_vehicle_W),
            [&](int col, int row) { return grid.at(col, row) == mapping::CellState::kFree && clear(col, row); }, dist_);
+  // A goal the vehicle can reach through known free space needs no frontier: the RRT goes to it.
+  const mapping::CellIndex goal_cell = grid.worldToCell(goal_W);
+  if (grid.contains(goal_cell) && std::isfinite(dist_[idx(goal_cell.col, goal_cell.row)])) {
+    previous_.reset();
+    return std::nullopt;
+  }
   // H: from the goal over every cell that is not a known obstacle (unknown counts as free),
   // with clearance: the way on through unseen space, around the walls already seen.
   dijkstra(grid, grid.worldToCell(goal_W),

@@ -80,8 +80,8 @@ NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core:
   o.latency_s = planner.getNumber("latency_s", d.latency_s, 0.0, 10.0);
   o.reuse_rrt_path = planner.get<bool>("reuse_rrt_path", d.reuse_rrt_path);
   o.altitude_band = planner.get<bool>("altitude_band", d.altitude_band);
-  o.known_space = planner.get<bool>("known_space", o.geometry.horizon.method != HorizonMethod::kTime);
   const bool frontier_method = o.geometry.horizon.method != HorizonMethod::kTime;
+  o.known_space = planner.get<bool>("known_space", frontier_method);
   const std::string choice = planner.getEnum("frontier_choice", frontier_method ? "cost" : "rrt", {"rrt", "cost"});
   o.frontier_cost_choice = frontier_method && choice == "cost";
   o.known_space_footprint_m =
@@ -96,6 +96,7 @@ std::string NmpcOptions::describe() const {
   os << geometry.describe() << transcription.describe() << tvlqr.describe() << "nmpc: latency " << latency_s
      << " s, control period " << control_period_s << " s, RRT path reuse " << (reuse_rrt_path ? "on" : "off")
      << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", known space " << (known_space ? "on" : "off") << " (footprint " << known_space_footprint_m << " m)"
+     << ", frontier choice " << (frontier_cost_choice ? "cost" : "rrt")
      << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
   return os.str();
 }
@@ -271,6 +272,14 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
   if (res.frontier_choice) ctx.chosen_group = res.frontier_choice->group;
   res.horizon = horizon_->select(path, ctx);
   if (request.known_field != nullptr) clipToKnownSpace(path, *request.known_field, res.horizon);
+  const bool at_frontier = res.horizon.rule == HorizonRule::kFrontierMidpoint ||
+                           res.horizon.rule == HorizonRule::kFrontierIntersection || res.horizon.clipped_to_known;
+  const double speed = res.horizon.v_W.norm();
+  if (at_frontier && options_.frontier.approach_time_s > 0.0 && speed > 1e-6) {
+    const double d = (res.horizon.p_W - res.start_state.head<3>()).head<2>().norm();
+    const double cap = std::max(options_.geometry.speed.v_min_mps, d / options_.frontier.approach_time_s);
+    if (speed > cap) res.horizon.v_W *= cap / speed;
+  }
   res.x_final = horizonState(res.horizon, res.start_state, obstacleField(request));
   return path;
 }

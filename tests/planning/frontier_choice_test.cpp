@@ -121,6 +121,13 @@ TEST(FrontierChooser, KeepsItsChoiceUntilAnotherIsClearlyBetter) {
   EXPECT_LT(third->cost_m, second->cost_m);
 }
 
+TEST(FrontierChooser, AGoalInKnownFreeSpaceNeedsNoFrontier) {
+  const Scene s(seenCorridor(true));
+  FrontierChooser chooser;
+  EXPECT_FALSE(chooser.choose(s.grid, s.field, s.frontiers, kVehicle, kEast, P(18.0, 9.6)));
+  EXPECT_TRUE(chooser.choose(s.grid, s.field, s.frontiers, kVehicle, kEast, P(25.0, 9.6)));
+}
+
 TEST(FrontierChooser, NothingWithoutFrontiers) {
   OccupancyGrid2D g(100, 100, 0.1, P::Zero(), CellState::kFree);
   const Scene s(std::move(g));

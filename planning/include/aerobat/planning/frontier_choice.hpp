@@ -57,7 +57,8 @@ class FrontierChooser {
 
   /// Choose among `frontiers` (labels over `grid`'s cells). `field` is the obstacle field for
   /// the clearance test; `heading_W` the vehicle's direction of flight (unit or zero: no
-  /// "ahead" filter). Nothing when no group is reachable and ahead.
+  /// "ahead" filter). Nothing when no group is reachable and ahead, or when the goal itself
+  /// is reachable through known free space (then the RRT goes straight to it).
   [[nodiscard]] std::optional<FrontierChoice> choose(const mapping::OccupancyGrid2D& grid,
                                                      const mapping::DistanceField2D& field,
                                                      const mapping::FrontierSet& frontiers,

@@ -29,6 +29,10 @@ struct FrontierHorizonOptions {
   /// horizon is then the point this far along the path towards it (rule time_horizon), which
   /// lies in the known space the path runs through. 0 = no cap (thesis Algorithm 3).
   double max_horizon_s = 0.0;
+  /// Speed at a frontier horizon point at most (distance from the vehicle to it) / this, s
+  /// (not below the path's v_min): a short view ahead — a stereo map sees ~3 m down a corridor —
+  /// means arriving slowly enough to turn within what is seen next. 0 = off.
+  double approach_time_s = 0.0;
 };
 
 }  // namespace aerobat::planning
