@@ -241,8 +241,14 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
                                : res.frontier_choice->target_W;
     }
   }
+  // Best of N within one tree's time cap: a further tree starts only while the phase has used
+  // less than rrt_time_cap_ms (a real-time stereo cycle spent 191 ms in 8 capped trees). No
+  // limit when the cap is 0 (lockstep: bit-identical runs).
+  const Clock::time_point t_trees = Clock::now();
+  const double trees_budget_ms = options_.geometry.rrt.time_cap_ms;
   RrtResult rrt = rrt_.plan(p_rrt, rrt_goal, field);
   for (int k = 1; k < options_.rrt_attempts; ++k) {
+    if (trees_budget_ms > 0.0 && msSince(t_trees) >= trees_budget_ms) break;
     RrtResult other = rrt_.plan(p_rrt, rrt_goal, field);
     if (betterPath(other, rrt, request.map->grid(), options_.rrt_unknown_weight)) rrt = std::move(other);
   }

@@ -41,7 +41,9 @@
 /// solved path (then the approximate one closest to the goal) picks the exit that leads on.
 /// Through unknown space every exit looks about as short (straight lines through unseen
 /// rock), so the comparison weights the unknown stretches (rrt_unknown_weight): of two ways
-/// on, the one that runs longer through space already seen free wins.
+/// on, the one that runs longer through space already seen free wins. With a wall-clock cap
+/// (rrt_time_cap_ms > 0, real time) a further tree starts only while the trees so far took
+/// less than that cap, so the phase stays under about twice one tree's cap.
 ///
 /// Known space (PlanRequest::known_field, the frontier methods): the RRT still plans through
 /// unknown space as free — it only chooses the way on and so the frontier — but the
