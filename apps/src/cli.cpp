@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "aerobat/core/config.hpp"
+#include "aerobat/dds/participant.hpp"
 
 namespace aerobat::apps {
 namespace {
@@ -175,6 +176,11 @@ MonitorArgs parseMonitorArgs(const std::vector<std::string>& args) {
     const std::string& a = c.next();
     if (a == "--domain") {
       r.domain = toLong(a, c.value(a), 0, 232);
+    } else if (a == "--interface") {
+      r.interface = c.value(a);
+      if (!dds::isValidInterfaceName(r.interface)) {
+        throw ConfigError("--interface: '" + r.interface + "' is not an interface name or address (e.g. lo, eth0)");
+      }
     } else if (a == "--duration") {
       r.duration_s = toDouble(a, c.value(a));
       if (!(r.duration_s > 0.0)) throw ConfigError("--duration: must be > 0 seconds");
@@ -252,7 +258,7 @@ usage:
               [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--no-dds] [--quiet]
   aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
               [--jobs J] [--seed N] --out DIR
-  aerobat monitor [--domain N] [--duration S] [--once] [--json]
+  aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json]
   aerobat render WORLD.yaml --pose x,y,z,yaw --out DIR [--set camera.key=value]...
   aerobat trim AIRFRAME.yaml --speed V
 

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "aerobat/core/config.hpp"
+#include "aerobat/dds/participant.hpp"
 
 namespace aerobat::apps {
 
@@ -143,6 +144,9 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.dds.enabled = dds.get<bool>("enabled", true);
   m.dds.domain = static_cast<int>(dds.getInt("domain", 0, 0, 232));
   m.dds.interface = dds.get<std::string>("interface", "lo");
+  if (!aerobat::dds::isValidInterfaceName(m.dds.interface)) {
+    dds.fail("interface", "'" + m.dds.interface + "' is not an interface name or address (1-64 of [A-Za-z0-9._:-], e.g. lo)");
+  }
   m.dds.task_stats_hz = dds.getNumber("task_stats_hz", 2.0, 0.1, 100.0);
   m.dds.map_hz = dds.getNumber("map_hz", 1.0, 0.1, 100.0);
   readTasks(root, m);

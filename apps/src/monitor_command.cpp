@@ -27,8 +27,6 @@ std::atomic<bool> g_monitor_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free);
 extern "C" void onMonitorSignal(int) { g_monitor_stop.store(true); }
 
-/// The interface the monitor listens on: loopback, like every shipped mission (DESIGN.md §6).
-constexpr const char* kMonitorInterface = "lo";
 /// How many events the table shows.
 constexpr std::size_t kLatestEvents = 8;
 
@@ -53,8 +51,9 @@ struct EventLine {
 
 class Monitor {
  public:
-  explicit Monitor(int domain)
-      : participant_(domain, kMonitorInterface),
+  /// Listens on `interface_name`: `lo` by default, like every shipped mission (DESIGN.md §6).
+  Monitor(int domain, const std::string& interface_name)
+      : participant_(domain, interface_name),
         truth_(participant_, TopicId::kTruth),
         estimate_(participant_, TopicId::kEstimate),
         control_(participant_, TopicId::kControl),
@@ -188,7 +187,7 @@ double speedOf(const aerobat_msg_VehicleState& s) { return std::sqrt(s.x[10] * s
 
 void Monitor::printTable(int domain, double elapsed_s, double window_s, bool whole_run) const {
   if (isatty(STDOUT_FILENO)) std::printf("\033[H\033[2J");
-  std::printf("aerobat monitor: domain %d on %s, %.1f s%s\n", domain, kMonitorInterface, elapsed_s,
+  std::printf("aerobat monitor: domain %d on %s, %.1f s%s\n", domain, participant_.interfaceName().c_str(), elapsed_s,
               whole_run ? " (whole run)" : "");
   std::printf("%-24s %8s %9s %11s %11s %8s %9s\n", "topic", "received", "rate Hz", "lat p50 us", "lat p99 us",
               "dropped", "deadline");
@@ -297,7 +296,7 @@ std::string Monitor::json(const char* type, double elapsed_s, double window_s, b
 }  // namespace
 
 int monitorCommand(const MonitorArgs& args) {
-  Monitor mon(static_cast<int>(args.domain));
+  Monitor mon(static_cast<int>(args.domain), args.interface);
   g_monitor_stop.store(false);
   struct sigaction sa {}, old_int {}, old_term {};
   sa.sa_handler = onMonitorSignal;

@@ -81,6 +81,11 @@ TEST(Cli, RenderAndTrimAndMonitor) {
   const MonitorArgs m = parseMonitorArgs({"--once", "--json", "--duration", "3", "--domain", "4"});
   EXPECT_TRUE(m.once && m.json);
   EXPECT_EQ(m.domain, 4);
+  EXPECT_EQ(m.interface, "lo");  // the shipped missions' (DESIGN.md §6)
+  EXPECT_EQ(parseMonitorArgs({"--interface", "eth0"}).interface, "eth0");
+  EXPECT_EQ(parseMonitorArgs({"--interface", "127.0.0.1"}).interface, "127.0.0.1");
+  EXPECT_EQ(errorOf([] { (void)parseMonitorArgs({"--interface", "lo\"/><x"}); }),
+            "--interface: 'lo\"/><x' is not an interface name or address (e.g. lo, eth0)");
 }
 
 }  // namespace

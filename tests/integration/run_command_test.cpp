@@ -88,6 +88,8 @@ TEST(RunCommand, BadInputFailsBeforeAnythingStarts) {
       {"run " + m + " --inject overrun:planning:5:100", "expected every=K as the third field"},
       {"run " + m + " --inject overrun:nosuchtask:every=5:ms=100", "--inject: unknown task 'nosuchtask'"},
       {"run " + m + " --clock sometimes", "--clock: 'sometimes' is not allowed"},
+      {"run " + m + " --set 'dds.interface=lo\"/>'", "--set dds.interface: 'lo\"/>' is not an interface name or address"},
+      {"monitor --interface 'eth 0'", "--interface: 'eth 0' is not an interface name or address"},
       {"frobnicate", "unknown command 'frobnicate'"},
   };
   for (const auto& c : cases) {

@@ -22,6 +22,16 @@ DomainRegistry& registry() {
 
 }  // namespace
 
+bool isValidInterfaceName(const std::string& name) noexcept {
+  if (name.empty() || name.size() > 64) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                    c == '_' || c == ':' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 std::string cycloneConfigXml(const std::string& interface_name) {
   // `lo` has no multicast: Cyclone says so once on stderr and discovers peers on the same host
   // by unicast. (Setting AllowMulticast=false instead stops that discovery: no peers left.)
@@ -32,6 +42,9 @@ std::string cycloneConfigXml(const std::string& interface_name) {
 Participant::Participant(int domain, const std::string& interface_name)
     : domain_(domain), interface_(interface_name) {
   if (domain < 0 || domain > 232) throw std::invalid_argument("DDS domain must be in 0..232, got " + std::to_string(domain));
+  if (!isValidInterfaceName(interface_name)) {
+    throw std::invalid_argument("DDS interface name '" + interface_name + "' is not valid (1-64 of [A-Za-z0-9._:-])");
+  }
   auto& r = registry();
   std::lock_guard lock(r.mutex);
   auto it = r.domains.find(domain);

@@ -41,6 +41,7 @@ struct CampaignArgs {
 
 struct MonitorArgs {
   long domain = 0;
+  std::string interface = "lo";  ///< the mission's dds.interface (DESIGN.md §6)
   double duration_s = 0.0;  ///< 0: until Ctrl-C
   bool once = false;
   bool json = false;

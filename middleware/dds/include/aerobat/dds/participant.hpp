@@ -16,13 +16,18 @@
 
 namespace aerobat::dds {
 
+/// Whether `name` can name a network interface or address in the Cyclone configuration:
+/// 1–64 characters from [A-Za-z0-9._:-] (an interface such as `lo` or `eth0`, an IPv4 or IPv6
+/// address). Names with other characters would break the XML. Existence is checked by Cyclone.
+[[nodiscard]] bool isValidInterfaceName(const std::string& name) noexcept;
+
 /// The Cyclone DDS XML configuration used for `interface_name` (e.g. "lo").
 [[nodiscard]] std::string cycloneConfigXml(const std::string& interface_name);
 
 class Participant {
  public:
   /// Throws DdsError when the domain or the participant cannot be created (e.g. no such
-  /// interface), std::invalid_argument for a domain outside 0..232.
+  /// interface), std::invalid_argument for a domain outside 0..232 or an invalid interface name.
   Participant(int domain, const std::string& interface_name);
   ~Participant();
   Participant(const Participant&) = delete;
