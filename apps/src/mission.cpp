@@ -75,6 +75,7 @@ void readMapping(const ConfigNode& root, Mission& m) {
   const ConfigNode planner = root.child("planner");
   m.nmpc.frontier.max_horizon_s = planner.getNumber("frontier_max_horizon_s", 1.5, 0.0, 10.0);
   m.nmpc.frontier.approach_time_s = planner.getNumber("frontier_approach_time_s", 0.8, 0.0, 10.0);
+  m.nmpc.frontier.intersection_clearance_m = planner.getNumber("frontier_intersection_clearance_m", 1.0, 0.0, 10.0);
   const bool frontier_prediction = m.nmpc.geometry.horizon.method == planning::HorizonMethod::kFrontierPrediction;
   m.prediction_s = planner.getNumber("prediction_s", frontier_prediction ? 0.1 : 0.0, 0.0, 2.0);
   // Unknown space counts as free for the RRT: a single tree picks its exit from the known

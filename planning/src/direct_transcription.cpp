@@ -224,7 +224,8 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   detail::SeedContext ctx{dynamics_, options_, n_, obstacles_.z_low_m, obstacles_.z_high_m};
   detail::Bounds bounds;
   const core::StateVector x_final = detail::unwrapToward(problem.x_final, problem.x_initial);
-  if (!detail::makeBounds(ctx, problem.x_initial, x_final, bounds, st.message)) {
+  if (!detail::makeBounds(ctx, problem.x_initial, x_final,
+                          problem.at_goal ? options_.goal_box : options_.final_box, bounds, st.message)) {
     st.solve_ms = elapsedMs();
     return result;
   }

@@ -61,6 +61,7 @@ core::StateVector unwrapToward(const core::StateVector& x, const core::StateVect
 }
 
 bool makeBounds(const SeedContext& ctx, const core::StateVector& x_initial, const core::StateVector& x_final,
+                const StateBox& final_box,
                 Bounds& bounds, std::string& message) {
   const int n = ctx.intervals;
   KnotVector lo, hi;
@@ -90,7 +91,7 @@ bool makeBounds(const SeedContext& ctx, const core::StateVector& x_initial, cons
   // Final box ∩ state bounds: missing the state bounds means no solution.
   KnotVector& loN = bounds.soft_lower.back();
   KnotVector& hiN = bounds.soft_upper.back();
-  const StateBox& df = ctx.options.final_box;
+  const StateBox& df = final_box;
   for (int i = 0; i < kX; ++i) {
     loN[i] = std::max(lo[i], x_final[i] - df[i]);
     hiN[i] = std::min(hi[i], x_final[i] + df[i]);

@@ -36,6 +36,7 @@ struct Bounds {
 /// Bounds for every knot and the final box. False (with `message`) when the final box misses
 /// the state bounds.
 bool makeBounds(const SeedContext& ctx, const core::StateVector& x_initial, const core::StateVector& x_final,
+                const StateBox& final_box,
                 Bounds& bounds, std::string& message);
 
 /// Straight interpolation x_i → x_f (positions along the guide when given), u = u_guess.

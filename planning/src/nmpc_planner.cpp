@@ -292,8 +292,10 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
 
 void NmpcPlanner::clipToKnownSpace(const TimedPath& path, const mapping::DistanceField2D& known,
                                    HorizonPoint& hp) const {
-  // Off-path points (a frontier midpoint) are pushed inward by horizonState instead.
-  if (hp.rule == HorizonRule::kFrontierMidpoint) return;
+  // Points on a frontier (a frontier midpoint, or where the path crosses a frontier) are pushed
+  // inward across it by horizonState instead: moving them back along a path that meets the
+  // frontier at a shallow angle, as round a corner, would put them next to the vehicle.
+  if (hp.rule == HorizonRule::kFrontierMidpoint || hp.rule == HorizonRule::kFrontierIntersection) return;
   const double need = transcription_.obstacleRadius() + kClearanceMargin_m;
   if (known.distance(hp.p_W.head<2>()) >= need) return;
   // The first sample along the path that leaves known space; the horizon goes just before it.
@@ -359,14 +361,18 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   problem.x_final = res.x_final;
   problem.u_guess = trimAt(res.horizon.v_W.norm()).u;
   problem.field = obstacleField(request);
+  problem.at_goal = res.horizon.rule == HorizonRule::kGoal;
   const int n = transcription_.options().knots;
   // Cold-start guide: the path up to the horizon's time on it. A frontier midpoint lies off the
-  // path (the mean of the frontier the path crosses): the guide continues in a straight line
+  // path (the mean of the frontier the path crosses), and so may a frontier intersection (slid
+  // along its frontier to clearance): the guide continues in a straight line
   // from the crossing to it, at the path's speed there, and the duration grows to match.
   const Eigen::Vector3d p_on_path = path.positionAt(res.horizon.t_s);
   const double off_path_m = (res.horizon.p_W - p_on_path).norm();
   const double v_cross = std::max(res.horizon.v_W.norm(), options_.geometry.speed.v_min_mps);
-  const double t_extra = res.horizon.rule == HorizonRule::kFrontierMidpoint ? off_path_m / v_cross : 0.0;
+  const bool off_path = res.horizon.rule == HorizonRule::kFrontierMidpoint ||
+                        res.horizon.rule == HorizonRule::kFrontierIntersection;
+  const double t_extra = off_path && off_path_m > 1e-6 ? off_path_m / v_cross : 0.0;
   const double t_guide = res.horizon.t_s + t_extra;
   problem.guide_duration_s = t_guide;
   for (int k = 0; k <= n; ++k) {

@@ -54,6 +54,7 @@ TranscriptionOptions TranscriptionOptions::fromConfig(const core::ConfigNode& pl
     planner.fail("h_max_s", os.str());
   }
   o.final_box = readBox(planner, "final_box", d.final_box);
+  o.goal_box = readBox(planner, "goal_final_box", d.goal_box);
   o.initial_box = readBox(planner, "initial_box", d.initial_box);
   o.obstacle_radius_m = planner.getNumber("obstacle_radius_m", d.obstacle_radius_m, 0.0, 10.0);
   o.floor_m = planner.getNumber("floor_m", d.floor_m, -1e4, 1e4);
@@ -76,7 +77,9 @@ void TranscriptionOptions::validate() const {
   auto fail = [](const std::string& what) { throw core::ConfigError("transcription options: " + what); };
   if (knots < 2) fail("knots must be >= 2");
   if (!(h_min_s > 0.0) || !(h_max_s >= h_min_s)) fail("need 0 < h_min_s <= h_max_s");
-  if (!(final_box.minCoeff() >= 0.0) || !(initial_box.minCoeff() >= 0.0)) fail("boxes must be >= 0");
+  if (!(final_box.minCoeff() >= 0.0) || !(goal_box.minCoeff() >= 0.0) || !(initial_box.minCoeff() >= 0.0)) {
+    fail("boxes must be >= 0");
+  }
   if (!(defect_scale.minCoeff() > 0.0)) fail("defect_scale must be > 0");
   if (!(obstacle_radius_m >= 0.0)) fail("obstacle_radius_m must be >= 0");
   if (!(ceiling_m > floor_m)) fail("ceiling_m must be above floor_m");
@@ -92,7 +95,7 @@ void TranscriptionOptions::validate() const {
 std::string TranscriptionOptions::describe() const {
   std::ostringstream os;
   os << "transcription: Hermite-Simpson, N " << knots << ", h in [" << h_min_s << ", " << h_max_s << "] s\n"
-     << "  final box " << formatBox(final_box) << "\n  initial box " << formatBox(initial_box) << "\n"
+     << "  final box " << formatBox(final_box) << "\n  goal box " << formatBox(goal_box) << "\n  initial box " << formatBox(initial_box) << "\n"
      << "  obstacle radius ";
   if (obstacle_radius_m > 0.0) {
     os << obstacle_radius_m << " m";

@@ -201,6 +201,35 @@ TEST(FrontierPredictionSelector, HorizonIsWhereThePredictedPathCrossesTheCurrent
   EXPECT_EQ(selector.select(path, known).rule, HorizonRule::kTimeHorizon);
 }
 
+TEST(FrontierPredictionSelector, IntersectionNextToAWallSlidesAlongTheFrontierToClearance) {
+  // The predicted-map path runs 0.5 m from the lower wall (y = 2) and crosses the frontier at
+  // x = 10 there. With intersection_clearance_m = 1, the horizon is the frontier cell nearest
+  // to that crossing with 1 m of clearance in the predicted map: the first one up the column.
+  const OccupancyGrid2D current = corridor(10.0);
+  const OccupancyGrid2D predicted = corridor(40.0);
+  const V start(1.0, 2.5, 1.5);
+  const V goal(28.0, 2.5, 1.5);
+  const TimedPath path = timed({start, goal});
+  HorizonContext ctx = contextFor(predicted, goal, start);
+  ctx.current_grid = &current;
+  const HorizonPoint on_path = FrontierPredictionSelector().select(path, ctx);  // default: off
+  ASSERT_EQ(on_path.rule, HorizonRule::kFrontierIntersection);
+  EXPECT_NEAR(on_path.p_W.y(), 2.5, 1e-9);
+
+  FrontierHorizonOptions o;
+  o.intersection_clearance_m = 1.0;
+  const HorizonPoint hp = FrontierPredictionSelector(o).select(path, ctx);
+  ASSERT_EQ(hp.rule, HorizonRule::kFrontierIntersection);
+  EXPECT_NEAR(hp.p_W.x(), on_path.p_W.x(), 0.1);  // the same frontier column
+  const mapping::DistanceField2D& field = ctx.map->distanceField();
+  EXPECT_GE(field.distance(hp.p_W.head<2>()), 1.0);
+  EXPECT_LT(field.distance(hp.p_W.head<2>() - Eigen::Vector2d(0.0, 0.1)), 1.0);  // the nearest such cell
+  EXPECT_GT(hp.p_W.y(), 2.9);
+  EXPECT_EQ(current.at(current.worldToCell(hp.p_W.head<2>())), CellState::kFree);
+  EXPECT_DOUBLE_EQ(hp.t_s, on_path.t_s);  // the crossing's time and speed
+  EXPECT_LT((hp.v_W - on_path.v_W).norm(), 1e-12);
+}
+
 TEST(HorizonSelector, FactoryWithFrontierOptionsBuildsEveryMethod) {
   HorizonOptions o;
   const FrontierHorizonOptions f;

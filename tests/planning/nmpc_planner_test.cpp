@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/planning/known_space.hpp"
 #include "aerobat/sim/integrator.hpp"
 
 namespace aerobat::planning {
@@ -205,6 +207,41 @@ TEST_F(NmpcPlannerTest, ClosedLoopFlightTurnsTheCornerAndWarmStartsSaveIteration
               warm_iterations, cold_iterations, warm_infeasible);
   EXPECT_LT(warm_iterations, cold_iterations);
   EXPECT_LE(warm_infeasible, cycles / 10);
+}
+
+/// frontier_prediction (thesis §6.4.3) in known space: the corridor's vertical leg is unknown
+/// beyond y = 5.5 in the current map, the RRT is grown in the full (predicted) map. The horizon
+/// is where the path crosses the frontier, pushed across it into known space -- not moved back
+/// along the path, which round a corner put it next to the vehicle (hallway seeds 2, 8, 9).
+TEST_F(NmpcPlannerTest, FrontierIntersectionHorizonIsPushedAcrossTheFrontier) {
+  OccupancyGrid2D current = lCorridor();
+  for (int r = 0; r < current.height(); ++r) {
+    for (int c = 0; c < current.width(); ++c) {
+      if (current.cellCenter(c, r).y() > 5.5) current.set(c, r, CellState::kUnknown);
+    }
+  }
+  const Eigen::Vector3d p0{10.0, 2.5, 1.5};
+  auto frontiers = std::make_shared<mapping::FrontierSet>(mapping::FrontierSearch().find(current, p0.head<2>()));
+  ASSERT_FALSE(frontiers->empty());
+  const mapping::DistanceField2D known = knownSpaceField(current, p0.head<2>(), 0.8);
+  NmpcOptions o = deterministicOptions();
+  o.geometry.horizon.method = HorizonMethod::kFrontierPrediction;
+  o.known_space = true;
+  NmpcPlanner planner(airframe_, o, 3);
+  PlanRequest req = request(p0, 0.0);
+  req.current_grid = &current;
+  req.frontiers = frontiers;
+  req.known_field = &known;
+  const PlanResult r = planner.plan(req);
+  report("frontier intersection", r);
+  ASSERT_EQ(r.horizon.rule, HorizonRule::kFrontierIntersection);
+  EXPECT_FALSE(r.horizon.clipped_to_known);
+  EXPECT_NEAR(r.horizon.p_W.y(), 5.5, 0.15);  // on the frontier (its cells are the last free row)
+  const double need = planner.options().transcription.obstacle_radius_m;
+  const Eigen::Vector2d end = r.x_final.head<2>();
+  EXPECT_GE(known.distance(end), need);
+  EXPECT_LE((end - r.horizon.p_W.head<2>()).norm(), need + 0.1);  // pushed across, no further
+  EXPECT_TRUE(r.feasible) << r.failure;
 }
 
 }  // namespace

@@ -173,6 +173,31 @@ TEST_F(TranscriptionTest, NinetyDegreeTurnIsFeasibleAndReproducible) {
   }
 }
 
+/// The mission goal is a position: TranscriptionProblem::at_goal swaps in goal_box (any yaw).
+/// 2.5 m ahead and 0.6 m to the side, the thesis box (yaw ±0.1 rad about the path's heading)
+/// asks for an S-turn that 4 × 32 iterations do not find; the goal box asks only to get there.
+/// (Not every such pair differs: some goals are feasible with both boxes, and at 4 × 15
+/// iterations this one is infeasible with both.)
+TEST_F(TranscriptionTest, GoalBoxReachesAGoalOffTheLineThatTheHeadingBoxCannot) {
+  TranscriptionOptions o = options_;
+  o.max_iterations = 32;  // the observed-map budget
+  DirectTranscription dt(dyn_, o);
+  const Eigen::Vector3d goal(7.5, 10.6, 1.5);
+  TranscriptionProblem p = problem(goal, 0.0, *open_);
+  const TranscriptionResult held = dt.solve(p);
+  std::printf("heading box: feasible %d, %s\n", held.feasible, held.stats.message.c_str());
+  EXPECT_FALSE(held.feasible);
+  p.at_goal = true;
+  const TranscriptionResult r = dt.solve(p);
+  ASSERT_TRUE(r.feasible) << r.stats.message;
+  EXPECT_LE(maxScaledDefect(dyn_, r.trajectory, options_.defect_scale), options_.defect_tolerance);
+  const core::StateVector& xN = r.trajectory.x.back();
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(xN[i] - goal[i]), options_.goal_box[i] + 1e-3) << i;
+  EXPECT_LE(std::abs(xN[sx::kEuler]), options_.goal_box[sx::kEuler] + 1e-3);
+  EXPECT_GT(std::abs(xN[sx::kEuler + 2]), options_.final_box[sx::kEuler + 2]);  // the freedom it used
+  std::printf("goal box: yaw at the goal %.3f rad, %d iterations\n", xN[sx::kEuler + 2], r.stats.iterations);
+}
+
 TEST_F(TranscriptionTest, FinalBoxInsideAWallIsReportedInfeasible) {
   const auto walls = wallMap();
   DirectTranscription dt(dyn_, options_);
@@ -267,6 +292,9 @@ TEST(TranscriptionOptions, ReadsItsKeysAndRejectsBadValues) {
   EXPECT_FALSE(o.warm_start);
   EXPECT_EQ(o.ceiling_m, 2.5);
   EXPECT_EQ(o.final_box, thesisFinalBox());
+  EXPECT_EQ(o.goal_box, goalFinalBox());
+  EXPECT_EQ(o.goal_box[5], 3.1416);  // any yaw at the goal
+  EXPECT_EQ(o.goal_box[0], o.final_box[0]);
   EXPECT_NE(o.describe().find("N 12"), std::string::npos);
 
   const auto bad = [](const std::string& yaml) {
@@ -276,6 +304,7 @@ TEST(TranscriptionOptions, ReadsItsKeysAndRejectsBadValues) {
   bad("planner: {knots: 1}");
   bad("planner: {h_min_s: 0.3, h_max_s: 0.2}");
   bad("planner: {final_box: [1, 2, 3]}");
+  bad("planner: {goal_final_box: [1, 2, 3]}");
   bad("planner: {initial_box: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -1]}");
   bad("planner: {floor_m: 2, ceiling_m: 1}");
   bad("planner: {warm_start: maybe}");

@@ -65,6 +65,7 @@ struct TranscriptionProblem {
   std::vector<Eigen::Vector3d> guide_p_W;
   double guide_duration_s = 0.0;  ///< cold-start duration N h; 0 = |p_f − p_i| / |v_i|
   const mapping::DistanceField2D* field = nullptr;  ///< d(p) of the walls; null = open space
+  bool at_goal = false;  ///< x_f is the mission goal: the final box is options.goal_box, not final_box
 };
 
 struct TranscriptionStats {

@@ -33,6 +33,12 @@ struct FrontierHorizonOptions {
   /// (not below the path's v_min): a short view ahead — a stereo map sees ~3 m down a corridor —
   /// means arriving slowly enough to turn within what is seen next. 0 = off.
   double approach_time_s = 0.0;
+  /// Frontier prediction only: an intersection with less clearance than this (m) in the map
+  /// the path was planned on (the predicted map) slides along its frontier group to the
+  /// nearest cell that has it. The RRT is random: its crossing lands anywhere across the
+  /// frontier, and one next to a side wall steered the vehicle into it (hallway stereo seeds
+  /// 23, 33, 35). 0 = off (thesis §6.4.3: the intersection itself).
+  double intersection_clearance_m = 0.0;
 };
 
 }  // namespace aerobat::planning

@@ -172,8 +172,9 @@ struct PlanRequest {
   std::shared_ptr<const mapping::FrontierSet> frontiers;
   /// Known-space obstacle field (knownSpaceField(): unknown = obstacle) for the frontier
   /// methods. When set, the transcription's obstacle constraint and the horizon state use it
-  /// instead of `map`'s field, and a horizon point on the path that lies outside known free
-  /// space is moved back along the path to the last point at least r inside it, so the
+  /// instead of `map`'s field, and a time-horizon point on the path that lies outside known
+  /// free space is moved back along the path to the last point at least r inside it (a point
+  /// on a frontier is pushed across the frontier instead, by the horizon state), so the
   /// trajectory stays where the sensor has seen free space (thesis §6.4.1). The RRT keeps
   /// `map`'s field. Null: `map`'s field throughout. Must outlive plan().
   const mapping::DistanceField2D* known_field = nullptr;

@@ -34,11 +34,22 @@ inline StateBox thesisFinalBox() {
   return b;
 }
 
+/// δ_f when x_f is the mission goal: the thesis box with any yaw. The goal is a position (a
+/// tolerance sphere), not a pose; with the yaw held to ±0.1 rad about the path's heading, the
+/// last plans 2–3 m before the goal were infeasible whenever the vehicle came in off the line
+/// (hallway stereo seeds 26, 42, 44: it then missed the goal by ~1 m and hit the end wall).
+inline StateBox goalFinalBox() {
+  StateBox b = thesisFinalBox();
+  b[5] = 3.1416;
+  return b;
+}
+
 struct TranscriptionOptions {
   int knots = 10;          ///< N: intervals (knots x_0 … x_N), thesis §5.2.2
   double h_min_s = 0.001;  ///< knot spacing bounds (FR23)
   double h_max_s = 0.2;
   StateBox final_box = thesisFinalBox();               ///< δ_f around x_f
+  StateBox goal_box = goalFinalBox();                  ///< δ_f when x_f is the goal (TranscriptionProblem::at_goal)
   /// δ_i around x_i. Default 0: x_0 = x_i exactly (components of zero width are held fixed,
   /// not bounded — see DirectTranscription); the thesis gives no figure, and TVLQR absorbs
   /// the gap between the predicted start and the state the vehicle really reaches.
@@ -73,7 +84,7 @@ struct TranscriptionOptions {
   TranscriptionLinearSolver linear_solver = TranscriptionLinearSolver::kSparseNormalCholesky;
 
   /// Read this struct's keys from the mission's `planner:` node, validating each with a
-  /// ConfigError naming file and key: knots, h_min_s, h_max_s, final_box (16 numbers),
+  /// ConfigError naming file and key: knots, h_min_s, h_max_s, final_box, goal_final_box (16 numbers each),
   /// initial_box (16), obstacle_radius_m, floor_m, ceiling_m, defect_tolerance,
   /// obstacle_tolerance_m, max_iterations, al_rounds, max_solve_ms, warm_start.
   /// Other planner keys are left to their readers (PlanningOptions, NmpcOptions).
