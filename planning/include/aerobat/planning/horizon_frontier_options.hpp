@@ -36,8 +36,8 @@ struct FrontierHorizonOptions {
   /// Frontier prediction only: an intersection with less clearance than this (m) in the map
   /// the path was planned on (the predicted map) slides along its frontier group to the
   /// nearest cell that has it. The RRT is random: its crossing lands anywhere across the
-  /// frontier, and one next to a side wall steered the vehicle into it (hallway stereo seeds
-  /// 23, 33, 35). 0 = off (thesis §6.4.3: the intersection itself).
+  /// frontier, and one next to a wall steers the vehicle at it (50 hallway stereo seeds: 39
+  /// successes without the slide, 43 with it). 0 = off (thesis §6.4.3: the intersection itself).
   double intersection_clearance_m = 0.0;
 };
 

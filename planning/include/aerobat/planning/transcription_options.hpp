@@ -37,7 +37,8 @@ inline StateBox thesisFinalBox() {
 /// δ_f when x_f is the mission goal: the thesis box with any yaw. The goal is a position (a
 /// tolerance sphere), not a pose; with the yaw held to ±0.1 rad about the path's heading, the
 /// last plans 2–3 m before the goal were infeasible whenever the vehicle came in off the line
-/// (hallway stereo seeds 26, 42, 44: it then missed the goal by ~1 m and hit the end wall).
+/// (hallway stereo frontier_prediction seeds 42, 44: it then missed the goal by ~1 m and hit
+/// the end wall).
 inline StateBox goalFinalBox() {
   StateBox b = thesisFinalBox();
   b[5] = 3.1416;
