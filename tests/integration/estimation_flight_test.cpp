@@ -3,6 +3,7 @@
 // comparison, and the divergence path (event, re-initialisation from the last healthy estimate).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -150,9 +151,20 @@ TEST(EstimationFlight, UkfRunsOnTheRealtimeExecutorThreads) {
   EXPECT_NE(s.outcome, "aborted");
   const auto est = std::find_if(s.tasks.begin(), s.tasks.end(), [](const auto& t) { return t.name == "estimation"; });
   ASSERT_NE(est, s.tasks.end());
+  std::printf("%s after %.2f s: estimation %lu cycles, %zu estimates published\n", s.outcome.c_str(), s.flight_time_s,
+              static_cast<unsigned long>(est->cycles), log.estimates.size());
   // 150 releases in 1.5 s; under TSan a frame cycle takes longer than many periods (overruns).
   EXPECT_GE(est->cycles, 5u);
-  ASSERT_GE(log.estimates.size(), 5u);
+  // Under a sanitizer with other tests beside it, a frame update takes hundreds of ms: the
+  // vehicle flies on stale estimates and collides after 0.8 s with 1-3 estimates published
+  // (measured, ctest -j 3 under TSan). There the test is for the race detector, and one
+  // delivered estimate proves the wiring; the release build asserts the count.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+  constexpr std::size_t kMinEstimates = 1;
+#else
+  constexpr std::size_t kMinEstimates = 5;
+#endif
+  ASSERT_GE(log.estimates.size(), kMinEstimates);
   std::size_t with_cov = 0;
   for (const auto& e : log.estimates) with_cov += e.valid && e.cov_diag.tail<3>().minCoeff() > 0.0 ? 1 : 0;
   EXPECT_EQ(with_cov, log.estimates.size()) << "every published estimate is valid and has a covariance";
