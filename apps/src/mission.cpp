@@ -13,11 +13,11 @@ using core::ConfigNode;
 namespace {
 /// Default estimation deadline for `estimator: ukf`, ms (see defaultTaskConfig).
 constexpr double kUkfEstimationDeadlineMs = 10.0;
-constexpr int kUkfEstimationCpu = 1;
+constexpr int kEstimationCpu = 1;
 }  // namespace
 
 middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator) {
-  // Placement on 2 cores: CPU 0 runs the 100 Hz loop (sim, estimation, control); CPU 1 the
+  // Placement on 2 cores: CPU 0 runs the sim and control at 100 Hz; CPU 1 estimation and the
   // heavy, slower work (mapping, planning). Monitor and telemetry float. Priorities only take
   // effect where SCHED_FIFO is permitted. Control outranks the sim: the sim stands in for the
   // physical world and renders stereo frames for 3-6 ms inside its cycle, which at a lower
@@ -29,11 +29,12 @@ middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::str
   if (name == "estimation") {
     // S-UKF-LG runs its image front end and MSCKF update in the cycle a frame arrives (every
     // third or fourth cycle, 4-6 ms; README, estimation). Deadline = the period: control, its
-    // first reader, releases one period later anyway. CPU 1: on CPU 0 it shares the frame
-    // cycle with the sim's render (prio 90) and overran the period; on CPU 1 it only preempts
-    // planning and mapping. The baselines take microseconds and stay with the 100 Hz loop.
-    if (estimator == "ukf") return TaskConfig::make(name, 100.0, kUkfEstimationDeadlineMs, 70, kUkfEstimationCpu);
-    return TaskConfig::make(name, 100.0, 5.0, 70, 0);
+    // first reader, releases one period later anyway. CPU 1 for every estimator: on CPU 0 it
+    // waits behind the sim's stereo render (prio 90, up to 11 ms): the ukf overran its period,
+    // and even the microsecond baselines missed their 5 ms deadline in 17-314 of ~1260 cycles of
+    // a real-time stereo flight (1 with CPU 1). On CPU 1 it only preempts planning and mapping.
+    if (estimator == "ukf") return TaskConfig::make(name, 100.0, kUkfEstimationDeadlineMs, 70, kEstimationCpu);
+    return TaskConfig::make(name, 100.0, 5.0, 70, kEstimationCpu);
   }
   if (name == "mapping") return TaskConfig::make(name, 20.0, 50.0, 50, 1);
   if (name == "planning") return TaskConfig::make(name, 5.0, 200.0, 40, 1);

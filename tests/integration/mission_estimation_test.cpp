@@ -52,7 +52,9 @@ TEST(MissionEstimation, UkfGetsTheWholePeriodAndCpu1AsDefaultsUnlessTheMissionSe
   EXPECT_DOUBLE_EQ(ukf.task("estimation").deadlineMs(), 10.0);
   EXPECT_DOUBLE_EQ(imu.task("estimation").deadlineMs(), 5.0);
   EXPECT_EQ(ukf.task("estimation").cpu, 1) << "away from the sim's render on CPU 0";
-  EXPECT_EQ(imu.task("estimation").cpu, 0);
+  EXPECT_EQ(imu.task("estimation").cpu, 1) << "away from the sim's render on CPU 0";
+  EXPECT_EQ(imu.task("sim").cpu, 0);
+  EXPECT_EQ(imu.task("control").cpu, 0);
   const Mission set = loadMission(hallway(), {"estimator=ukf", "tasks.estimation.deadline_ms=4"});
   EXPECT_DOUBLE_EQ(set.task("estimation").deadlineMs(), 4.0);
 }
