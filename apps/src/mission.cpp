@@ -33,8 +33,7 @@ middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::str
     // waits behind the sim's stereo render (prio 90, up to 11 ms): the ukf overran its period,
     // and even the microsecond baselines missed their 5 ms deadline in 17-314 of ~1260 cycles of
     // a real-time stereo flight (1 with CPU 1). On CPU 1 it only preempts planning and mapping.
-    if (estimator == "ukf") return TaskConfig::make(name, 100.0, kUkfEstimationDeadlineMs, 70, kEstimationCpu);
-    return TaskConfig::make(name, 100.0, 5.0, 70, kEstimationCpu);
+    return TaskConfig::make(name, 100.0, estimator == "ukf" ? kUkfEstimationDeadlineMs : 5.0, 70, kEstimationCpu);
   }
   if (name == "mapping") return TaskConfig::make(name, 20.0, 50.0, 50, 1);
   if (name == "planning") return TaskConfig::make(name, 5.0, 200.0, 40, 1);

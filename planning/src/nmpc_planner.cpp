@@ -65,6 +65,11 @@ bool betterPath(const RrtResult& a, const RrtResult& b, const mapping::Occupancy
 }
 
 /// The obstacle field of the transcription and the horizon state (PlanRequest::known_field).
+/// A horizon point on a frontier: the midpoint of one, or where the path crosses one.
+bool onFrontier(HorizonRule rule) noexcept {
+  return rule == HorizonRule::kFrontierMidpoint || rule == HorizonRule::kFrontierIntersection;
+}
+
 const mapping::DistanceField2D* obstacleField(const PlanRequest& request) {
   return request.known_field != nullptr ? request.known_field : &request.map->distanceField();
 }
@@ -278,8 +283,7 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
   if (res.frontier_choice) ctx.chosen_group = res.frontier_choice->group;
   res.horizon = horizon_->select(path, ctx);
   if (request.known_field != nullptr) clipToKnownSpace(path, *request.known_field, res.horizon);
-  const bool at_frontier = res.horizon.rule == HorizonRule::kFrontierMidpoint ||
-                           res.horizon.rule == HorizonRule::kFrontierIntersection || res.horizon.clipped_to_known;
+  const bool at_frontier = onFrontier(res.horizon.rule) || res.horizon.clipped_to_known;
   const double speed = res.horizon.v_W.norm();
   if (at_frontier && options_.frontier.approach_time_s > 0.0 && speed > 1e-6) {
     const double d = (res.horizon.p_W - res.start_state.head<3>()).head<2>().norm();
@@ -295,7 +299,7 @@ void NmpcPlanner::clipToKnownSpace(const TimedPath& path, const mapping::Distanc
   // Points on a frontier (a frontier midpoint, or where the path crosses a frontier) are pushed
   // inward across it by horizonState instead: moving them back along a path that meets the
   // frontier at a shallow angle, as round a corner, would put them next to the vehicle.
-  if (hp.rule == HorizonRule::kFrontierMidpoint || hp.rule == HorizonRule::kFrontierIntersection) return;
+  if (onFrontier(hp.rule)) return;
   const double need = transcription_.obstacleRadius() + kClearanceMargin_m;
   if (known.distance(hp.p_W.head<2>()) >= need) return;
   // The first sample along the path that leaves known space; the horizon goes just before it.
@@ -370,9 +374,7 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   const Eigen::Vector3d p_on_path = path.positionAt(res.horizon.t_s);
   const double off_path_m = (res.horizon.p_W - p_on_path).norm();
   const double v_cross = std::max(res.horizon.v_W.norm(), options_.geometry.speed.v_min_mps);
-  const bool off_path = res.horizon.rule == HorizonRule::kFrontierMidpoint ||
-                        res.horizon.rule == HorizonRule::kFrontierIntersection;
-  const double t_extra = off_path && off_path_m > 1e-6 ? off_path_m / v_cross : 0.0;
+  const double t_extra = onFrontier(res.horizon.rule) && off_path_m > 1e-6 ? off_path_m / v_cross : 0.0;
   const double t_guide = res.horizon.t_s + t_extra;
   problem.guide_duration_s = t_guide;
   for (int k = 0; k <= n; ++k) {
