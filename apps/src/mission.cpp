@@ -92,6 +92,16 @@ void readMapping(const ConfigNode& root, Mission& m) {
     // a known map needs. Every horizon method gets the same budget; planner.max_iterations: 15
     // is the thesis-like cap (README, Table 6.1).
     if (!planner.has("max_iterations")) m.nmpc.transcription.max_iterations = 32;
+    // Stereo: cold starts from the RRT guide, not warm starts from the previous plan. Its map
+    // reaches 5 m ahead, so the horizon jumps as walls come into view, and a seed that aims
+    // at the last horizon kept the solver off for 132 iterations while the vehicle flew on
+    // into a wall (thesis ch. 1 names this risk of warm starts in unknown space). LIDAR sees
+    // 10 m ahead in a 60 deg fan: its horizon moves smoothly, and round a corner whose side it
+    // has not seen the guide is a poorer seed than the turn already planned. Lockstep, seeds
+    // 1-10, both frontier methods (README, mapping): stereo on 5 worlds 84/100 warm, 100/100
+    // cold; LIDAR on hallway, u_turn and zigzag 59/60 warm, 46/60 cold (zigzag 10/20). Known
+    // maps keep warm starts.
+    if (!planner.has("warm_start")) m.nmpc.transcription.warm_start = m.sensor != "stereo";
   }
   // A known map has no unknown cells: the known-space field would equal the map's own.
   if (m.map != "observed") m.nmpc.known_space = false;

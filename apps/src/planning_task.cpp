@@ -95,6 +95,7 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   rec->horizon_speed_mps = result->horizon.v_W.norm();
   rec->horizon_rule = planning::horizonRuleName(result->horizon.rule);
   rec->iterations = result->transcription.iterations;
+  if (result->transcription.al_rounds > 0) rec->seed = result->transcription.warm_started ? "warm" : "cold";
   rec->failure = result->failure;
   rec->rrt_path = result->rrt_path;
   rec->smoothed_path = result->smoothed_samples;

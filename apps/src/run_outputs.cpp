@@ -107,7 +107,7 @@ void writeTimingCsv(const std::filesystem::path& p, const RunSummary& s) {
 void writePlansCsv(const std::filesystem::path& p, const FlightLog& log) {
   auto f = openOut(p);
   f << "t,seq,feasible,start_x,start_y,start_z,horizon_rule,horizon_x,horizon_y,horizon_z,horizon_speed_mps,"
-       "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure\n";
+       "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure,seed\n";
   for (const auto& pr : log.plans) {
     std::string failure = pr->failure;
     for (char& c : failure) {
@@ -117,7 +117,7 @@ void writePlansCsv(const std::filesystem::path& p, const FlightLog& log) {
       << pr->start_W.x() << "," << pr->start_W.y() << "," << pr->start_W.z() << "," << pr->horizon_rule << ","
       << pr->horizon_W.x() << "," << pr->horizon_W.y() << "," << pr->horizon_W.z() << "," << pr->horizon_speed_mps
       << "," << (pr->rrt_reused ? 1 : 0) << "," << pr->rrt_ms << "," << pr->solve_ms << "," << pr->cycle_ms << ","
-      << pr->iterations << "," << pr->max_defect << "," << pr->max_obstacle_violation_m << "," << failure << "\n";
+      << pr->iterations << "," << pr->max_defect << "," << pr->max_obstacle_violation_m << "," << failure << "," << pr->seed << "\n";
   }
 }
 

@@ -1,6 +1,7 @@
 // Closed loop in a map the stack has never seen (thesis ch. 6): mission keys of the observed
 // map and the horizon methods, a lockstep frontier-midpoint flight of the hallway with LIDAR,
 // and a stereo flight whose map has its walls where the world has them.
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -50,6 +51,17 @@ TEST(MappingMission, ReadsObservedMapKeys) {
   const Mission t = loadMission(hallway(), {"map=observed"}, 1);
   EXPECT_EQ(t.nmpc.geometry.horizon.method, planning::HorizonMethod::kTime);
   EXPECT_DOUBLE_EQ(t.prediction_s, 0.0);
+
+  // The observed map's solver defaults: 32 iterations per round; cold starts with stereo, warm
+  // with LIDAR (t); the mission can say otherwise; a known map keeps 15 and warm starts.
+  EXPECT_EQ(t.nmpc.transcription.max_iterations, 32);
+  EXPECT_TRUE(t.nmpc.transcription.warm_start);
+  EXPECT_FALSE(m.nmpc.transcription.warm_start) << "stereo";
+  EXPECT_TRUE(loadMission(hallway(), {"map=observed", "sensor=stereo", "planner.warm_start=true"}, 1)
+                  .nmpc.transcription.warm_start);
+  const Mission known = loadMission(hallway(), {"sensor=stereo"}, 1);
+  EXPECT_TRUE(known.nmpc.transcription.warm_start);
+  EXPECT_EQ(known.nmpc.transcription.max_iterations, 15);
 }
 
 TEST(MappingMission, RejectsBadValuesNamingKeyAndAllowedValues) {
@@ -153,6 +165,23 @@ TEST(MappingFlight, LidarFrontierMidpointFindsTheWayRoundAThickWall) {
   const RunSummary s = flyLockstep(m, log);
   EXPECT_EQ(s.outcome, "reached");
   EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m);
+}
+
+TEST(MappingFlight, StereoFrontierMidpointColdStartsRoundTheUTurn) {
+  // Stereo sees the end of the thick wall late. With warm starts (the previous plan shifted in
+  // time) this seed aimed at that wall end, then spent 132 iterations on each of 5 cycles
+  // without a feasible plan and flew into it (23 of 29 solves feasible). Seeded from the RRT
+  // guide every cycle it turns round the wall with every solve feasible.
+  const Mission m = loadMission((sourceDir() / "config/missions/u_turn.yaml").string(),
+                                {"map=observed", "sensor=stereo", "planner.horizon=frontier_midpoint"}, 5);
+  ASSERT_FALSE(m.nmpc.transcription.warm_start);
+  FlightLog log;
+  const RunSummary s = flyLockstep(m, log);
+  std::printf("u_turn stereo seed 5: %s after %.2f s, %lld/%lld solves feasible, min clearance %.2f m\n",
+              s.outcome.c_str(), s.flight_time_s, s.feasible, s.solves, s.min_clearance_m);
+  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m + 0.2);
+  EXPECT_GE(s.feasible * 10, s.solves * 9) << "at least 90 % of the solves feasible";
 }
 
 TEST(MappingFlight, StereoObservedMapHasOccupiedCellsAtTheTrueWalls) {

@@ -55,6 +55,7 @@ struct PlanRecord {
   double horizon_speed_mps = 0.0;
   std::string horizon_rule;         ///< planning::horizonRuleName
   int iterations = 0;               ///< transcription solver iterations
+  std::string seed;                 ///< "warm" (the previous plan), "cold" (the RRT guide), "" (no solve)
   std::string failure;              ///< why the cycle was infeasible (empty when feasible)
   std::vector<Eigen::Vector3d> rrt_path;
   std::vector<Eigen::Vector3d> smoothed_path;  ///< sampled
