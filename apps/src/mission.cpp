@@ -74,7 +74,10 @@ void readMapping(const ConfigNode& root, Mission& m) {
   m.nmpc.frontier.search = m.mapping.frontier;
   const ConfigNode planner = root.child("planner");
   m.nmpc.frontier.max_horizon_s = planner.getNumber("frontier_max_horizon_s", 1.5, 0.0, 10.0);
-  m.nmpc.frontier.approach_time_s = planner.getNumber("frontier_approach_time_s", 0.8, 0.0, 10.0);
+  // 1.2 s, not 0.8 s: LIDAR's 60 deg fan sees the side of a corner only once in it, and at 0.8 s
+  // it reached u_turn's second corner and zigzag's first too fast to turn (seeds 1-50: 44/50
+  // and 43/50; 47/50 and 47/50 at 1.2 s; README, mapping).
+  m.nmpc.frontier.approach_time_s = planner.getNumber("frontier_approach_time_s", 1.2, 0.0, 10.0);
   m.nmpc.frontier.intersection_clearance_m = planner.getNumber("frontier_intersection_clearance_m", 1.0, 0.0, 10.0);
   const bool frontier_prediction = m.nmpc.geometry.horizon.method == planning::HorizonMethod::kFrontierPrediction;
   m.prediction_s = planner.getNumber("prediction_s", frontier_prediction ? 0.1 : 0.0, 0.0, 2.0);

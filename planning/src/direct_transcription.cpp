@@ -276,7 +276,8 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
     so.callbacks.push_back(&stop);
     ceres::Solver::Summary summary;
     ceres::Solve(so, problem_.get(), &summary);
-    st.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    // Both counts are -1 when the minimizer never ran (a non-finite seed).
+    st.iterations += std::max(0, summary.num_successful_steps) + std::max(0, summary.num_unsuccessful_steps);
     ++st.al_rounds;
     if (!summary.iterations.empty()) {
       radius = std::clamp(summary.iterations.back().trust_region_radius, kMinCarriedRadius, kInitialTrustRegionRadius);

@@ -62,6 +62,7 @@ TEST(MappingMission, ReadsObservedMapKeys) {
   const Mission known = loadMission(hallway(), {"sensor=stereo"}, 1);
   EXPECT_TRUE(known.nmpc.transcription.warm_start);
   EXPECT_EQ(known.nmpc.transcription.max_iterations, 15);
+  EXPECT_DOUBLE_EQ(t.nmpc.frontier.approach_time_s, 1.2);
 }
 
 TEST(MappingMission, RejectsBadValuesNamingKeyAndAllowedValues) {
