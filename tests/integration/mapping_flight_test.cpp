@@ -170,7 +170,7 @@ TEST(MappingFlight, LidarFrontierMidpointFindsTheWayRoundAThickWall) {
 
 TEST(MappingFlight, StereoFrontierMidpointColdStartsRoundTheUTurn) {
   // Stereo sees the end of the thick wall late. With warm starts (the previous plan shifted in
-  // time) this seed aimed at that wall end, then spent 132 iterations on each of 5 cycles
+  // time; at 1772aad, frontier approach 0.8 s) this seed aimed at that wall end, then spent 132 iterations on each of 5 cycles
   // without a feasible plan and flew into it (23 of 29 solves feasible). Seeded from the RRT
   // guide every cycle it turns round the wall with every solve feasible.
   const Mission m = loadMission((sourceDir() / "config/missions/u_turn.yaml").string(),
