@@ -170,9 +170,10 @@ TEST(MappingFlight, LidarFrontierMidpointFindsTheWayRoundAThickWall) {
 
 TEST(MappingFlight, StereoFrontierMidpointColdStartsRoundTheUTurn) {
   // Stereo sees the end of the thick wall late. With warm starts (the previous plan shifted in
-  // time; at 1772aad, frontier approach 0.8 s) this seed aimed at that wall end, then spent 132 iterations on each of 5 cycles
-  // without a feasible plan and flew into it (23 of 29 solves feasible). Seeded from the RRT
-  // guide every cycle it turns round the wall with every solve feasible.
+  // time; 1772aad, frontier approach 0.8 s) this seed aimed at that wall end, spent 132
+  // iterations on each of 5 cycles without a feasible plan and flew into it (23 of 29 solves
+  // feasible). Seeded from the RRT guide every cycle it turns round the wall (41f1b68: 50 of
+  // 53 solves feasible, min clearance 0.86 m).
   const Mission m = loadMission((sourceDir() / "config/missions/u_turn.yaml").string(),
                                 {"map=observed", "sensor=stereo", "planner.horizon=frontier_midpoint"}, 5);
   ASSERT_FALSE(m.nmpc.transcription.warm_start);
