@@ -64,12 +64,12 @@ bool betterPath(const RrtResult& a, const RrtResult& b, const mapping::Occupancy
   return pathCost(a.waypoints, grid, unknown_weight) < pathCost(b.waypoints, grid, unknown_weight);
 }
 
-/// The obstacle field of the transcription and the horizon state (PlanRequest::known_field).
 /// A horizon point on a frontier: the midpoint of one, or where the path crosses one.
 bool onFrontier(HorizonRule rule) noexcept {
   return rule == HorizonRule::kFrontierMidpoint || rule == HorizonRule::kFrontierIntersection;
 }
 
+/// The obstacle field of the transcription and the horizon state (PlanRequest::known_field).
 const mapping::DistanceField2D* obstacleField(const PlanRequest& request) {
   return request.known_field != nullptr ? request.known_field : &request.map->distanceField();
 }
