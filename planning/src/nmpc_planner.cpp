@@ -371,18 +371,11 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   // path (the mean of the frontier the path crosses), and so may a frontier intersection (slid
   // along its frontier to clearance): the guide continues in a straight line
   // from the crossing to it, at the path's speed there, and the duration grows to match.
-  const Eigen::Vector3d p_on_path = path.positionAt(res.horizon.t_s);
-  const double off_path_m = (res.horizon.p_W - p_on_path).norm();
+  const double off_path_m = (res.horizon.p_W - path.positionAt(res.horizon.t_s)).norm();
   const double v_cross = std::max(res.horizon.v_W.norm(), options_.geometry.speed.v_min_mps);
   const double t_extra = onFrontier(res.horizon.rule) && off_path_m > 1e-6 ? off_path_m / v_cross : 0.0;
-  const double t_guide = res.horizon.t_s + t_extra;
-  problem.guide_duration_s = t_guide;
-  for (int k = 0; k <= n; ++k) {
-    const double tau = t_guide * k / n;
-    problem.guide_p_W.push_back(tau <= res.horizon.t_s
-                                    ? path.positionAt(tau)
-                                    : Eigen::Vector3d(p_on_path + (res.horizon.p_W - p_on_path) * ((tau - res.horizon.t_s) / t_extra)));
-  }
+  problem.guide_duration_s = res.horizon.t_s + t_extra;
+  problem.guide_p_W = guidePositions(path, res.horizon.t_s, res.horizon.p_W, t_extra, n);
   TranscriptionResult tr = transcription_.solve(problem, warm);
   problem.field = nullptr;  // the result does not keep the map alive
   res.transcription = tr.stats;

@@ -171,4 +171,22 @@ double TimedPath::minClearance(const mapping::DistanceField2D& field) const {
   return best;
 }
 
+std::vector<Eigen::Vector3d> guidePositions(const TimedPath& path, double t_on_path_s, const Eigen::Vector3d& p_end_W,
+                                            double t_extra_s, int intervals) {
+  std::vector<Eigen::Vector3d> out;
+  const int n = std::max(intervals, 1);
+  out.reserve(static_cast<std::size_t>(n) + 1);
+  const Eigen::Vector3d p_on_path = path.positionAt(t_on_path_s);
+  const double t_total = t_on_path_s + std::max(t_extra_s, 0.0);
+  for (int k = 0; k <= n; ++k) {
+    const double tau = t_total * k / n;
+    if (!(t_extra_s > 0.0) || tau <= t_on_path_s) {
+      out.push_back(path.positionAt(std::min(tau, t_on_path_s)));
+    } else {
+      out.push_back(p_on_path + (p_end_W - p_on_path) * std::min((tau - t_on_path_s) / t_extra_s, 1.0));
+    }
+  }
+  return out;
+}
+
 }  // namespace aerobat::planning

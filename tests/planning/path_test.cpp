@@ -171,5 +171,36 @@ TEST(TimedPath, MinClearanceIsTheSmallestSampleDistance) {
   EXPECT_NEAR(tp.minClearance(field), 1.0, 1e-6);  // the field stores floats
 }
 
+/// The cold-start guide: on the path up to the horizon time, then straight to an off-path
+/// point. A horizon time whose last knot time t N / N rounds above t once gave a 0/0 knot
+/// (NaN) with no off-path part: 2.3 % of stereo hallway solves started from a NaN seed.
+TEST(GuidePositions, FollowThePathThenGoStraightAndStayFiniteWhenTheKnotTimeRoundsUp) {
+  const TimedPath tp(hallwayPath(), speed());
+  constexpr int kN = 10;
+  double t = 0.0;
+  for (int i = 1; i < 100000 && t == 0.0; ++i) {
+    const double c = 0.2 + 1e-5 * i;
+    if (c * kN / kN > c) t = c;
+  }
+  ASSERT_GT(t, 0.0) << "no horizon time found whose last knot time rounds up";
+  ASSERT_LT(t, tp.duration());
+
+  const std::vector<V> on_path = guidePositions(tp, t, tp.positionAt(t), 0.0, kN);
+  ASSERT_EQ(on_path.size(), static_cast<std::size_t>(kN) + 1);
+  for (int k = 0; k <= kN; ++k) {
+    ASSERT_TRUE(on_path[static_cast<std::size_t>(k)].allFinite()) << "knot " << k;
+    EXPECT_LT((on_path[static_cast<std::size_t>(k)] - tp.positionAt(t * k / kN)).norm(), 1e-9) << "knot " << k;
+  }
+
+  // Off the path: half the time on it, half on a straight line to the point 1 m to the side.
+  const V side = tp.positionAt(t) + V(0, 1, 0);
+  const std::vector<V> off = guidePositions(tp, t, side, t, kN);
+  for (int k = 0; k <= kN / 2; ++k) {
+    EXPECT_LT((off[static_cast<std::size_t>(k)] - tp.positionAt(2.0 * t * k / kN)).norm(), 1e-9) << "knot " << k;
+  }
+  EXPECT_LT((off.back() - side).norm(), 1e-9);
+  EXPECT_LT((off[kN / 2 + 2] - (tp.positionAt(t) + V(0, 0.4, 0))).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace aerobat::planning

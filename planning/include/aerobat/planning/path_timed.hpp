@@ -76,4 +76,12 @@ class TimedPath {
   std::vector<PathSample> samples_;
 };
 
+/// A transcription's cold-start guide: intervals + 1 positions equally spaced in time over
+/// `path` up to t_on_path_s, then on in a straight line from there to p_end_W over t_extra_s
+/// (an off-path horizon point; 0 = none). Every position is finite: the knot times k T / N
+/// can round past t_on_path_s, and with no off-path part such a knot stays on the path.
+[[nodiscard]] std::vector<Eigen::Vector3d> guidePositions(const TimedPath& path, double t_on_path_s,
+                                                          const Eigen::Vector3d& p_end_W, double t_extra_s,
+                                                          int intervals);
+
 }  // namespace aerobat::planning
