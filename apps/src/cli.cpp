@@ -188,6 +188,8 @@ MonitorArgs parseMonitorArgs(const std::vector<std::string>& args) {
       r.once = true;
     } else if (a == "--json") {
       r.json = true;
+    } else if (a == "--trace") {
+      r.trace_path = c.value(a);
     } else {
       unknownFlag("monitor", a);
     }
@@ -258,7 +260,7 @@ usage:
               [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--no-dds] [--quiet]
   aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
               [--jobs J] [--seed N] --out DIR
-  aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json]
+  aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json] [--trace FILE]
   aerobat render WORLD.yaml --pose x,y,z,yaw --out DIR [--set camera.key=value]...
   aerobat trim AIRFRAME.yaml --speed V
 

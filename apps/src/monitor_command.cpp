@@ -3,9 +3,11 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <map>
 #include <memory>
@@ -14,6 +16,7 @@
 
 #include "aerobat/apps/json_writer.hpp"
 #include "aerobat/apps/topic_meter.hpp"
+#include "aerobat/core/config.hpp"
 #include "aerobat/dds/participant.hpp"
 #include "aerobat/dds/reader.hpp"
 #include "aerobat/dds/topics.hpp"
@@ -52,8 +55,10 @@ struct EventLine {
 class Monitor {
  public:
   /// Listens on `interface_name`: `lo` by default, like every shipped mission (DESIGN.md §6).
-  Monitor(int domain, const std::string& interface_name)
-      : participant_(domain, interface_name),
+  /// `trace`, when not null, receives one CSV row per sample (see --trace); not owned.
+  Monitor(int domain, const std::string& interface_name, std::FILE* trace)
+      : trace_(trace),
+        participant_(domain, interface_name),
         truth_(participant_, TopicId::kTruth),
         estimate_(participant_, TopicId::kEstimate),
         control_(participant_, TopicId::kControl),
@@ -114,33 +119,40 @@ class Monitor {
   }
 
   template <typename T, typename F>
-  void take(Sub<T>& s, F&& on_sample) {
+  void take(Sub<T>& s, TopicId id, F&& on_sample) {
     (void)s.reader.takeEach([&](const T& m, const dds_sample_info_t&) {
-      s.meter.onSample(m.header.seq, m.header.t_publish, dds::monotonicNowNs());
+      const core::TimeNs t_recv = dds::monotonicNowNs();
+      s.meter.onSample(m.header.seq, m.header.t_publish, t_recv);
+      if (trace_ != nullptr) {
+        const std::string_view name = dds::topicName(id);
+        std::fprintf(trace_, "%.*s,%llu,%lld,%lld,%lld\n", static_cast<int>(name.size()), name.data(),
+                     static_cast<unsigned long long>(m.header.seq), static_cast<long long>(m.header.t_sample),
+                     static_cast<long long>(m.header.t_publish), static_cast<long long>(t_recv));
+      }
       on_sample(m);
     });
   }
 
   void takeAll() {
-    take(truth_, [&](const aerobat_msg_VehicleState& m) { last_truth_ = m; });
-    take(estimate_, [&](const aerobat_msg_VehicleState& m) { last_estimate_ = m; });
-    take(control_, [&](const aerobat_msg_ControlInput& m) { last_control_ = m; });
-    take(trajectory_, [&](const aerobat_msg_Trajectory& m) {
+    take(truth_, TopicId::kTruth, [&](const aerobat_msg_VehicleState& m) { last_truth_ = m; });
+    take(estimate_, TopicId::kEstimate, [&](const aerobat_msg_VehicleState& m) { last_estimate_ = m; });
+    take(control_, TopicId::kControl, [&](const aerobat_msg_ControlInput& m) { last_control_ = m; });
+    take(trajectory_, TopicId::kTrajectory, [&](const aerobat_msg_Trajectory& m) {
       last_plan_seq_ = m.plan_seq;
       last_plan_feasible_ = m.feasible;
       last_plan_knots_ = m.knots._length;
       if (!m.feasible) ++infeasible_plans_;
     });
-    take(map_, [&](const aerobat_msg_OccupancyGrid2D& m) {
+    take(map_, TopicId::kMap, [&](const aerobat_msg_OccupancyGrid2D& m) {
       map_w_ = m.width;
       map_h_ = m.height;
       map_res_ = m.resolution;
     });
-    take(frontiers_, [&](const aerobat_msg_Frontiers& m) { frontier_groups_ = m.groups._length; });
-    take(task_stats_, [&](const aerobat_msg_TaskStats& m) {
+    take(frontiers_, TopicId::kFrontiers, [&](const aerobat_msg_Frontiers& m) { frontier_groups_ = m.groups._length; });
+    take(task_stats_, TopicId::kTaskStats, [&](const aerobat_msg_TaskStats& m) {
       tasks_.assign(m.tasks._buffer, m.tasks._buffer + m.tasks._length);
     });
-    take(events_, [&](const aerobat_msg_Event& m) {
+    take(events_, TopicId::kEvents, [&](const aerobat_msg_Event& m) {
       EventLine e{core::nsToSeconds(m.t_run), m.kind, m.task, m.detail, m.cycle, m.value};
       ++event_counts_[e.kind];
       ++event_counts_[e.kind + ":" + e.task];
@@ -161,6 +173,7 @@ class Monitor {
     });
   }
 
+  std::FILE* trace_ = nullptr;
   dds::Participant participant_;
   Sub<aerobat_msg_VehicleState> truth_, estimate_;
   Sub<aerobat_msg_ControlInput> control_;
@@ -296,7 +309,13 @@ std::string Monitor::json(const char* type, double elapsed_s, double window_s, b
 }  // namespace
 
 int monitorCommand(const MonitorArgs& args) {
-  Monitor mon(static_cast<int>(args.domain), args.interface);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> trace(nullptr, &std::fclose);
+  if (!args.trace_path.empty()) {
+    trace.reset(std::fopen(args.trace_path.c_str(), "w"));
+    if (!trace) throw core::ConfigError("--trace: cannot write '" + args.trace_path + "': " + std::strerror(errno));
+    std::fprintf(trace.get(), "topic,seq,t_sample_ns,t_publish_ns,t_receive_ns\n");
+  }
+  Monitor mon(static_cast<int>(args.domain), args.interface, trace.get());
   g_monitor_stop.store(false);
   struct sigaction sa {}, old_int {}, old_term {};
   sa.sa_handler = onMonitorSignal;

@@ -82,6 +82,9 @@ TEST(Cli, RenderAndTrimAndMonitor) {
   EXPECT_TRUE(m.once && m.json);
   EXPECT_EQ(m.domain, 4);
   EXPECT_EQ(m.interface, "lo");  // the shipped missions' (DESIGN.md §6)
+  EXPECT_TRUE(m.trace_path.empty());
+  EXPECT_EQ(parseMonitorArgs({"--trace", "t.csv"}).trace_path, "t.csv");
+  EXPECT_EQ(errorOf([] { (void)parseMonitorArgs({"--trace"}); }), "--trace: missing value");
   EXPECT_EQ(parseMonitorArgs({"--interface", "eth0"}).interface, "eth0");
   EXPECT_EQ(parseMonitorArgs({"--interface", "127.0.0.1"}).interface, "127.0.0.1");
   EXPECT_EQ(errorOf([] { (void)parseMonitorArgs({"--interface", "lo\"/><x"}); }),

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -123,8 +124,10 @@ fs::path freshDir(const std::string& name) {
 }
 
 /// Start a monitor on `domain` and wait until it is up (its first refresh line).
-Child startMonitor(int domain, const fs::path& dir) {
-  Child m = spawn({"monitor", "--domain", std::to_string(domain), "--json", "--duration", "300"}, dir, "monitor");
+Child startMonitor(int domain, const fs::path& dir, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"monitor", "--domain", std::to_string(domain), "--json", "--duration", "300"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Child m = spawn(args, dir, "monitor");
   EXPECT_GT(m.pid, 0);
   EXPECT_TRUE(waitForText(m, "\"type\":\"refresh\"", std::chrono::seconds(60))) << readFile(m.err);
   return m;
@@ -143,7 +146,8 @@ std::string stopMonitor(Child& m) {
 TEST(DdsMonitor, SeesEveryTopicAtItsNominalRateFromARealtimeRun) {
   const fs::path dir = freshDir("dds_monitor_rates");
   const int domain = testDomain(1);
-  Child mon = startMonitor(domain, dir);
+  const fs::path trace = dir / "trace.csv";
+  Child mon = startMonitor(domain, dir, {"--trace", trace.string()});
   Child run = spawn({"run", hallway(), "--clock", "realtime", "--quiet", "--out", (dir / "out").string(), "--set",
                      "time_limit_s=6", "--set", "dds.domain=" + std::to_string(domain)},
                     dir, "run");
@@ -182,6 +186,29 @@ TEST(DdsMonitor, SeesEveryTopicAtItsNominalRateFromARealtimeRun) {
   EXPECT_EQ(numberIn(s, "aerobat/state/truth", "deadline_ms"), 100.0) << s;
   // Task statistics made it across: the last sample equals the run's summary.
   EXPECT_EQ(numberIn(tasksPart(s), "sim", "cycles"), numberIn(tasksPart(summary), "sim", "cycles")) << s;
+
+  // --trace: one row per received sample, receive no earlier than publish (one host's clock).
+  std::ifstream in(trace);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "topic,seq,t_sample_ns,t_publish_ns,t_receive_ns");
+  std::map<std::string, int> rows;
+  int backwards = 0;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string topic, seq, t_sample, t_pub, t_recv;
+    ASSERT_TRUE(std::getline(row, topic, ',') && std::getline(row, seq, ',') && std::getline(row, t_sample, ',') &&
+                std::getline(row, t_pub, ',') && std::getline(row, t_recv))
+        << line;
+    ++rows[topic];
+    // A sample is published after it was taken, and received after it was published.
+    backwards += std::stoll(t_pub) < std::stoll(t_sample) || std::stoll(t_recv) < std::stoll(t_pub);
+  }
+  EXPECT_EQ(backwards, 0);
+  for (const auto& [topic, hz] : nominal) {
+    EXPECT_EQ(rows[topic], numberIn(s, topic, "received")) << topic;
+  }
+  EXPECT_EQ(rows["aerobat/events"], numberIn(s, "aerobat/events", "received"));
 }
 
 TEST(DdsMonitor, InjectedPlanningOverrunsReachTheEventsTopicWithSummaryCounts) {

@@ -45,6 +45,7 @@ struct MonitorArgs {
   double duration_s = 0.0;  ///< 0: until Ctrl-C
   bool once = false;
   bool json = false;
+  std::string trace_path;  ///< --trace FILE: one CSV row per received sample; empty: none
 };
 
 struct RenderArgs {

@@ -1,6 +1,6 @@
 #pragma once
 /// \file monitor_command.hpp
-/// `aerobat monitor [--domain N] [--duration S] [--once] [--json]`: the external tool of the
+/// `aerobat monitor [--domain N] [--duration S] [--once] [--json] [--trace FILE]`: the external tool of the
 /// design card (DESIGN.md §5–§6). A separate process that subscribes to every aerobat topic on
 /// the domain (Cyclone DDS on the loopback interface) and, once a second, shows per topic the
 /// rate, the publish->receive latency p50/p99 (from t_publish), samples dropped (seq gaps) and
@@ -13,6 +13,11 @@
 ///   2 s — and exit.
 /// - `--json`: one JSON object per line: {"type":"refresh",...} each second, and
 ///   {"type":"summary",...} with whole-run figures at exit.
+/// - `--trace FILE`: also write one CSV row per received sample, `topic,seq,t_sample_ns,
+///   t_publish_ns,t_receive_ns` (CLOCK_MONOTONIC of this host; t_sample is the run's epoch + the
+///   sample's run time, so the truth sample of seq 1 gives the epoch), to find when in a run the
+///   latency tail happens (README, DDS latency). The file is opened before DDS starts; failure
+///   is an error.
 /// Exit code 0 when at least one sample was received, 1 when nothing was.
 ///
 /// Threads: runs on the calling thread (one DDS waitset loop); Cyclone's own threads receive.
