@@ -1,15 +1,19 @@
 # The default mission of `aerobat run` / `make run`: the most complete configuration that
-# works at this point (DESIGN.md §5). Today: the thesis hallway in a known map, flown on the
-# stack's own S-UKF-LG stereo-inertial estimate (20/20 lockstep seeds; README, estimation). It
-# moves to an observed stereo map with a frontier horizon once those reach their targets.
+# works at this point (DESIGN.md §5), and the sustained real-time run of the README. A lap of
+# the circuit (four left corners, ~165 m, ~34 s of flight), navigated by stereo vision alone:
+# the S-UKF-LG stereo-inertial estimate, an OctoMap built from the stereo camera on that
+# estimate, and the frontier horizon with map prediction. The lap is flown in a map it has
+# never seen. Lockstep, seeds 1-30: 27/30 (README, default mission). The thesis' own mission
+# is hallway.yaml.
 name: default
-world: ../worlds/hallway.yaml
+world: ../worlds/circuit.yaml
 airframe: ../airframes/edge540.yaml
-start: {position: [8, 9.6, 1.5], yaw: 0, speed: 6.0}
-goal: {position: [47, 28.4, 1.5], tolerance_m: 0.5}
-initial_perturbation: {position_m: 0.2, orientation_rad: 0.1}
-time_limit_s: 40
-sensor: lidar
-map: known
+start: {position: [9, 4.0, 1.5], yaw: 0, speed: 6.0}
+goal: {position: [4.0, 9.0, 1.5], tolerance_m: 0.5}
+initial_perturbation: {position_m: 0.2, orientation_rad: 0.1}   # thesis §6.6.5
+time_limit_s: 60
+sensor: stereo
+map: observed
 estimator: ukf
+planner: {horizon: frontier_prediction}
 dds: {enabled: true, domain: 0, interface: lo}

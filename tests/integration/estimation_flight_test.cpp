@@ -1,6 +1,7 @@
 // Closed loop with the stack's own estimate (thesis §5.2.2, §5.2.3): lockstep flights of the
-// known-map hallway where control and planning fly on S-UKF-LG, the IMU-only baseline for
-// comparison, and the divergence path (event, re-initialisation from the last healthy estimate).
+// known-map hallway where control and planning fly on S-UKF-LG, the default mission (the lap
+// on the estimate in an observed stereo map), the IMU-only baseline for comparison, and the
+// divergence path (event, re-initialisation from the last healthy estimate).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/run_command.hpp"
 #include "aerobat/apps/run_outputs.hpp"
+#include "aerobat/planning/planning_options.hpp"
 
 #include "integration_support.hpp"
 
@@ -83,6 +85,31 @@ TEST(EstimationFlight, UkfHallwayReachesTheGoalWithBoundedPositionError) {
     if (e.err_m[i] > 2.0 * e.sigma3_m[i]) ++outside;
   }
   EXPECT_LT(outside, e.t_s.size() / 10) << "error beyond 2 x 3 sigma in more than 10 % of the flight";
+}
+
+TEST(EstimationFlight, DefaultMissionFliesTheLapOnStereoAloneInAMapItBuilds) {
+  // config/missions/default.yaml: the circuit's 165 m lap on the S-UKF-LG estimate, in an
+  // OctoMap built from the stereo camera on that estimate, with the frontier horizon. The map
+  // lives in the estimate's frame, so the drift that made the known-map lap fail (6/10 seeds)
+  // is largely shared by map and vehicle. Measured (seed 1): reached after 34.4 s, RMSE
+  // 0.26 m, final error 0.30 m, 167/171 solves feasible (README: 27/30 seeds).
+  const Mission m = loadMission(sourceDir() / "config/missions/default.yaml", {}, 1);
+  ASSERT_EQ(m.estimator, "ukf");
+  ASSERT_EQ(m.sensor, "stereo");
+  ASSERT_EQ(m.map, "observed");
+  ASSERT_EQ(m.nmpc.geometry.horizon.method, planning::HorizonMethod::kFrontierPrediction);
+  FlightLog log;
+  const RunSummary s = flyMission(m, lockstep(), &log);
+  std::printf("default mission seed 1: %s after %.2f s, RMSE %.3f m, final %.3f m, %lld/%lld feasible\n",
+              s.outcome.c_str(), s.flight_time_s, s.position_rmse_m, s.final_position_error_m, s.feasible, s.solves);
+  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_GT(s.flight_time_s, 30.0) << "the sustained run of issue 6";
+  EXPECT_EQ(s.divergences, 0u);
+  EXPECT_EQ(s.frames_dropped, 0u);
+  EXPECT_GT(s.position_rmse_m, 0.0) << "flown on the estimate, not the truth";
+  EXPECT_LT(s.position_rmse_m, 0.6);
+  EXPECT_GE(s.map_updates, static_cast<long long>(15.0 * s.flight_time_s)) << "the map kept up with the flight";
+  EXPECT_GE(s.feasible * 10, s.solves * 9) << "at least 90 % of the solves feasible";
 }
 
 TEST(EstimationFlight, ImuOnlyErrorGrowsFarBeyondUkfOverTheSameFlight) {
