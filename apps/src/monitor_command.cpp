@@ -36,7 +36,8 @@ constexpr std::size_t kLatestEvents = 8;
 /// One topic's reader, its deadline watcher and its meter.
 template <typename T>
 struct Sub {
-  Sub(const dds::Participant& p, TopicId id) : reader(p, id, dds::readerQos(id)) {}
+  Sub(const dds::Participant& p, TopicId topic) : id(topic), reader(p, topic, dds::readerQos(topic)) {}
+  TopicId id;
   dds::Reader<T> reader;
   /// State topics: a second reader requesting the deadline the writer offers (known once a
   /// writer matched), whose requested-deadline-missed status the table shows.
@@ -119,12 +120,12 @@ class Monitor {
   }
 
   template <typename T, typename F>
-  void take(Sub<T>& s, TopicId id, F&& on_sample) {
+  void take(Sub<T>& s, F&& on_sample) {
     (void)s.reader.takeEach([&](const T& m, const dds_sample_info_t&) {
       const core::TimeNs t_recv = dds::monotonicNowNs();
       s.meter.onSample(m.header.seq, m.header.t_publish, t_recv);
       if (trace_ != nullptr) {
-        const std::string_view name = dds::topicName(id);
+        const std::string_view name = dds::topicName(s.id);
         std::fprintf(trace_, "%.*s,%llu,%lld,%lld,%lld\n", static_cast<int>(name.size()), name.data(),
                      static_cast<unsigned long long>(m.header.seq), static_cast<long long>(m.header.t_sample),
                      static_cast<long long>(m.header.t_publish), static_cast<long long>(t_recv));
@@ -134,25 +135,25 @@ class Monitor {
   }
 
   void takeAll() {
-    take(truth_, TopicId::kTruth, [&](const aerobat_msg_VehicleState& m) { last_truth_ = m; });
-    take(estimate_, TopicId::kEstimate, [&](const aerobat_msg_VehicleState& m) { last_estimate_ = m; });
-    take(control_, TopicId::kControl, [&](const aerobat_msg_ControlInput& m) { last_control_ = m; });
-    take(trajectory_, TopicId::kTrajectory, [&](const aerobat_msg_Trajectory& m) {
+    take(truth_, [&](const aerobat_msg_VehicleState& m) { last_truth_ = m; });
+    take(estimate_, [&](const aerobat_msg_VehicleState& m) { last_estimate_ = m; });
+    take(control_, [&](const aerobat_msg_ControlInput& m) { last_control_ = m; });
+    take(trajectory_, [&](const aerobat_msg_Trajectory& m) {
       last_plan_seq_ = m.plan_seq;
       last_plan_feasible_ = m.feasible;
       last_plan_knots_ = m.knots._length;
       if (!m.feasible) ++infeasible_plans_;
     });
-    take(map_, TopicId::kMap, [&](const aerobat_msg_OccupancyGrid2D& m) {
+    take(map_, [&](const aerobat_msg_OccupancyGrid2D& m) {
       map_w_ = m.width;
       map_h_ = m.height;
       map_res_ = m.resolution;
     });
-    take(frontiers_, TopicId::kFrontiers, [&](const aerobat_msg_Frontiers& m) { frontier_groups_ = m.groups._length; });
-    take(task_stats_, TopicId::kTaskStats, [&](const aerobat_msg_TaskStats& m) {
+    take(frontiers_, [&](const aerobat_msg_Frontiers& m) { frontier_groups_ = m.groups._length; });
+    take(task_stats_, [&](const aerobat_msg_TaskStats& m) {
       tasks_.assign(m.tasks._buffer, m.tasks._buffer + m.tasks._length);
     });
-    take(events_, TopicId::kEvents, [&](const aerobat_msg_Event& m) {
+    take(events_, [&](const aerobat_msg_Event& m) {
       EventLine e{core::nsToSeconds(m.t_run), m.kind, m.task, m.detail, m.cycle, m.value};
       ++event_counts_[e.kind];
       ++event_counts_[e.kind + ":" + e.task];

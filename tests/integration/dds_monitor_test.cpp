@@ -187,7 +187,8 @@ TEST(DdsMonitor, SeesEveryTopicAtItsNominalRateFromARealtimeRun) {
   // Task statistics made it across: the last sample equals the run's summary.
   EXPECT_EQ(numberIn(tasksPart(s), "sim", "cycles"), numberIn(tasksPart(summary), "sim", "cycles")) << s;
 
-  // --trace: one row per received sample, receive no earlier than publish (one host's clock).
+  // --trace: one row per received sample; each taken, published and received in that order
+  // (one host's clock).
   std::ifstream in(trace);
   std::string line;
   ASSERT_TRUE(std::getline(in, line));

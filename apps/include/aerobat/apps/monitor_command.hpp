@@ -1,12 +1,12 @@
 #pragma once
 /// \file monitor_command.hpp
-/// `aerobat monitor [--domain N] [--duration S] [--once] [--json] [--trace FILE]`: the external tool of the
-/// design card (DESIGN.md §5–§6). A separate process that subscribes to every aerobat topic on
-/// the domain (Cyclone DDS on the loopback interface) and, once a second, shows per topic the
-/// rate, the publish->receive latency p50/p99 (from t_publish), samples dropped (seq gaps) and
-/// the DDS requested-deadline-missed count (state topics, against the deadline the writer
-/// offers); per task statistics (aerobat/task_stats); the latest events; the vehicle state and
-/// its distance to the goal.
+/// `aerobat monitor [--domain N] [--duration S] [--once] [--json] [--trace FILE]`: the external
+/// tool of the design card (DESIGN.md §5–§6). A separate process that subscribes to every
+/// aerobat topic on the domain (Cyclone DDS on the loopback interface) and, once a second, shows
+/// per topic the rate, the publish->receive latency p50/p99 (from t_publish), samples dropped
+/// (seq gaps) and the DDS requested-deadline-missed count (state topics, against the deadline
+/// the writer offers); per task statistics (aerobat/task_stats); the latest events; the vehicle
+/// state and its distance to the goal.
 ///
 /// - `--duration S`: stop after S seconds (default: until Ctrl-C).
 /// - `--once`: print one table (or one JSON line) at the end of the window — --duration S, or
