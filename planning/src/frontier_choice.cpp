@@ -1,8 +1,8 @@
 #include "aerobat/planning/frontier_choice.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
 namespace aerobat::planning {
 
@@ -11,10 +11,13 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 /// 8-connected Dijkstra from `start` over the cells `passable(col, row)` accepts (the start
-/// cell itself always). `dist` gets metres per cell (infinity where not reached).
-template <typename Passable>
+/// cell itself always). `dist` gets metres per cell (infinity where not reached). `settled(i)`
+/// is called once per cell index as its distance becomes final; returning true stops the
+/// search there, leaving every distance settled so far exact (the rest are upper bounds or
+/// infinity).
+template <typename Passable, typename Settled>
 void dijkstra(const mapping::OccupancyGrid2D& grid, const mapping::CellIndex& start, Passable passable,
-              std::vector<float>& dist) {
+              Settled settled, std::vector<float>& dist, std::vector<OpenCell>& open) {
   const int w = grid.width();
   const double res = grid.resolution();
   dist.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(grid.height()), kInf);
@@ -22,18 +25,25 @@ void dijkstra(const mapping::OccupancyGrid2D& grid, const mapping::CellIndex& st
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(col);
   };
   if (!grid.contains(start)) return;
-  using Item = std::pair<float, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  // A binary min-heap on a reused buffer (no allocation once it has grown).
+  open.clear();
+  const auto push = [&open](float d, std::size_t i) {
+    open.push_back({d, static_cast<std::uint32_t>(i)});
+    std::push_heap(open.begin(), open.end(), OpenCell::Later{});
+  };
   dist[idx(start.col, start.row)] = 0.0F;
-  open.emplace(0.0F, idx(start.col, start.row));
+  push(0.0F, idx(start.col, start.row));
   static constexpr int kDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const auto straight = static_cast<float>(res);
   const auto diag = static_cast<float>(res * std::sqrt(2.0));
   while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), OpenCell::Later{});
+    const float d = open.back().d;
+    const std::size_t i = open.back().i;
+    open.pop_back();
     if (d > dist[i]) continue;
+    if (settled(i)) return;
     const int col = static_cast<int>(i % static_cast<std::size_t>(w));
     const int row = static_cast<int>(i / static_cast<std::size_t>(w));
     for (int k = 0; k < 8; ++k) {
@@ -44,7 +54,7 @@ void dijkstra(const mapping::OccupancyGrid2D& grid, const mapping::CellIndex& st
       const std::size_t j = idx(nc, nr);
       if (nd < dist[j]) {
         dist[j] = nd;
-        open.emplace(nd, j);
+        push(nd, j);
       }
     }
   }
@@ -68,7 +78,8 @@ std::optional<FrontierChoice> FrontierChooser::choose(const mapping::OccupancyGr
   const auto clear = [&](int col, int row) { return field.cellValue(col, row) >= options_.clearance_m; };
   // D: from the vehicle over known free cells with clearance.
   dijkstra(grid, grid.worldToCell(p_vehicle_W),
-           [&](int col, int row) { return grid.at(col, row) == mapping::CellState::kFree && clear(col, row); }, dist_);
+           [&](int col, int row) { return grid.at(col, row) == mapping::CellState::kFree && clear(col, row); },
+           [](std::size_t) { return false; }, dist_, open_);
   // A goal the vehicle can reach through known free space needs no frontier: the RRT goes to it.
   const mapping::CellIndex goal_cell = grid.worldToCell(goal_W);
   if (grid.contains(goal_cell) && std::isfinite(dist_[idx(goal_cell.col, goal_cell.row)])) {
@@ -76,10 +87,24 @@ std::optional<FrontierChoice> FrontierChooser::choose(const mapping::OccupancyGr
     return std::nullopt;
   }
   // H: from the goal over every cell that is not a known obstacle (unknown counts as free),
-  // with clearance: the way on through unseen space, around the walls already seen.
+  // with clearance: the way on through unseen space, around the walls already seen. Only the
+  // frontier cells the vehicle can reach need H, so the search stops once all of those are
+  // settled (their values are then the full search's, bit for bit).
+  needed_.assign(dist_.size(), 0);
+  std::size_t unsettled = 0;
+  for (const auto& group : frontiers.groups) {
+    for (const auto& c : group.cells) {
+      const std::size_t i = idx(c.col, c.row);
+      if (std::isfinite(dist_[i]) && needed_[i] == 0) {
+        needed_[i] = 1;
+        ++unsettled;
+      }
+    }
+  }
+  if (unsettled == 0) return std::nullopt;  // no frontier cell is reachable
   dijkstra(grid, grid.worldToCell(goal_W),
            [&](int col, int row) { return grid.at(col, row) != mapping::CellState::kOccupied && clear(col, row); },
-           to_goal_);
+           [&](std::size_t i) { return needed_[i] != 0 && --unsettled == 0; }, to_goal_, open_);
 
   // Per group: least cost, its cell, D there.
   struct Best {

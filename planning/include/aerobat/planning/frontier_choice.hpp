@@ -36,6 +36,18 @@
 
 namespace aerobat::planning {
 
+/// One entry of the chooser's Dijkstra heap: a distance and a cell index. Later orders by
+/// distance, then by index (as std::pair's operator> does), so the heap's min is the nearest.
+struct OpenCell {
+  float d;
+  std::uint32_t i;
+  struct Later {
+    bool operator()(const OpenCell& a, const OpenCell& b) const noexcept {
+      return a.d > b.d || (!(b.d > a.d) && a.i > b.i);
+    }
+  };
+};
+
 struct FrontierChoiceOptions {
   double clearance_m = 0.55;          ///< cells closer than this to an obstacle are not passable (the RRT's)
   double min_ahead_m = 1.0;           ///< group mean at least this far ahead along the heading
@@ -73,7 +85,9 @@ class FrontierChooser {
   FrontierChoiceOptions options_;
   std::optional<Eigen::Vector2d> previous_;
   std::vector<float> dist_;     ///< scratch: D per cell
-  std::vector<float> to_goal_;  ///< scratch: H per cell
+  std::vector<float> to_goal_;  ///< scratch: H per cell (exact at the frontier cells D reaches)
+  std::vector<std::uint8_t> needed_;  ///< scratch: 1 at the frontier cells D reaches
+  std::vector<OpenCell> open_;        ///< scratch: the searches' heap
 };
 
 }  // namespace aerobat::planning
