@@ -69,7 +69,7 @@ class Monitor {
         task_stats_(participant_, TopicId::kTaskStats),
         events_(participant_, TopicId::kEvents),
         waitset_(dds::check(dds_create_waitset(participant_.handle()), "dds_create_waitset")) {
-    forEach([&](auto& s, TopicId) {
+    forEach([&](auto& s) {
       dds::check(dds_set_status_mask(s.reader.handle(), DDS_DATA_AVAILABLE_STATUS), "dds_set_status_mask");
       dds::check(dds_waitset_attach(waitset_.get(), s.reader.handle(), 0), "dds_waitset_attach");
     });
@@ -91,7 +91,7 @@ class Monitor {
 
   [[nodiscard]] bool anyReceived() const {
     bool any = false;
-    forEach([&](const auto& s, TopicId) { any |= s.meter.received() > 0; });
+    forEach([&](const auto& s) { any |= s.meter.received() > 0; });
     return any;
   }
 
@@ -99,24 +99,24 @@ class Monitor {
   [[nodiscard]] std::string json(const char* type, double elapsed_s, double window_s, bool whole_run) const;
 
   void resetWindows() {
-    forEach([](auto& s, TopicId) { s.meter.resetWindow(); });
+    forEach([](auto& s) { s.meter.resetWindow(); });
   }
 
  private:
   template <typename F>
   void forEach(F&& f) {
-    f(truth_, TopicId::kTruth);
-    f(estimate_, TopicId::kEstimate);
-    f(control_, TopicId::kControl);
-    f(trajectory_, TopicId::kTrajectory);
-    f(map_, TopicId::kMap);
-    f(frontiers_, TopicId::kFrontiers);
-    f(task_stats_, TopicId::kTaskStats);
-    f(events_, TopicId::kEvents);
+    f(truth_);
+    f(estimate_);
+    f(control_);
+    f(trajectory_);
+    f(map_);
+    f(frontiers_);
+    f(task_stats_);
+    f(events_);
   }
   template <typename F>
   void forEach(F&& f) const {
-    const_cast<Monitor*>(this)->forEach([&](const auto& s, TopicId id) { f(s, id); });
+    const_cast<Monitor*>(this)->forEach([&](const auto& s) { f(s); });
   }
 
   template <typename T, typename F>
@@ -164,12 +164,12 @@ class Monitor {
 
   /// Create the deadline watchers of the state topics once their writer's deadline is known.
   void updateWatchers() {
-    forEach([&](auto& s, TopicId id) {
-      if (!dds::hasDeadline(id) || s.watch) return;
+    forEach([&](auto& s) {
+      if (!dds::hasDeadline(s.id) || s.watch) return;
       s.deadline_ns = s.reader.offeredDeadlineNs();
       if (s.deadline_ns > 0) {
         using T = std::remove_cvref_t<decltype(s.reader)>;
-        s.watch = std::make_unique<T>(participant_, id, dds::readerQos(id, 1, s.deadline_ns));
+        s.watch = std::make_unique<T>(participant_, s.id, dds::readerQos(s.id, 1, s.deadline_ns));
       }
     });
   }
@@ -205,9 +205,9 @@ void Monitor::printTable(int domain, double elapsed_s, double window_s, bool who
               whole_run ? " (whole run)" : "");
   std::printf("%-24s %8s %9s %11s %11s %8s %9s\n", "topic", "received", "rate Hz", "lat p50 us", "lat p99 us",
               "dropped", "deadline");
-  forEach([&](const auto& s, TopicId id) {
+  forEach([&](const auto& s) {
     const auto& m = s.meter;
-    std::printf("%-24s %8llu %9.1f %11.1f %11.1f %8llu ", std::string(dds::topicName(id)).c_str(),
+    std::printf("%-24s %8llu %9.1f %11.1f %11.1f %8llu ", std::string(dds::topicName(s.id)).c_str(),
                 static_cast<unsigned long long>(m.received()), whole_run ? m.meanRateHz() : m.windowRateHz(window_s),
                 m.latencyUs(0.5, whole_run), m.latencyUs(0.99, whole_run), static_cast<unsigned long long>(m.dropped()));
     if (s.watch) {
@@ -258,9 +258,9 @@ std::string Monitor::json(const char* type, double elapsed_s, double window_s, b
   JsonWriter w;
   w.beginObject().field("type", type).field("elapsed_s", elapsed_s);
   w.key("topics").beginObject();
-  forEach([&](const auto& s, TopicId id) {
+  forEach([&](const auto& s) {
     const auto& m = s.meter;
-    w.key(dds::topicName(id)).beginObject();
+    w.key(dds::topicName(s.id)).beginObject();
     w.field("received", static_cast<unsigned long long>(m.received()));
     w.field("rate_hz", whole_run ? m.meanRateHz() : m.windowRateHz(window_s));
     w.field("latency_p50_us", m.latencyUs(0.5, whole_run)).field("latency_p99_us", m.latencyUs(0.99, whole_run));
