@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# The fixed set of lockstep flights that proves a refactor changed no behaviour.
+#
+#   scripts/identity_flights.sh run BINARY OUTDIR [JOBS]   fly the set with BINARY into OUTDIR
+#   scripts/identity_flights.sh compare DIR_A DIR_B        byte-compare two sets' outputs
+#
+# The set covers every estimator (truth, imu, ukf), sensor (lidar, stereo), map mode (known,
+# observed), horizon rule (time, frontier_midpoint, frontier_prediction), map prediction, an
+# injected overrun, and every shipped world. `compare` checks trajectory.csv, events.jsonl and
+# map.bt of each flight and plans.csv without its wall-time columns; it exits non-zero on the
+# first set that differs anywhere and lists every flight that differs.
+set -euo pipefail
+
+cd "$(dirname "$0")/.."
+M=config/missions
+
+# name | mission | extra arguments (seed first)
+FLIGHTS=(
+  "hall_known_lidar_s1|$M/hallway.yaml|--seed 1"
+  "hall_known_lidar_s2|$M/hallway.yaml|--seed 2"
+  "hall_known_imu_s1|$M/hallway.yaml|--seed 1 --set estimator=imu"
+  "hall_known_ukf_s1|$M/hallway.yaml|--seed 1 --set estimator=ukf"
+  "hall_known_ukf_s2|$M/hallway.yaml|--seed 2 --set estimator=ukf"
+  "hall_obs_lidar_time_s1|$M/hallway.yaml|--seed 1 --set map=observed --set planner.horizon=time"
+  "hall_obs_lidar_time_pred_s1|$M/hallway.yaml|--seed 1 --set map=observed --set planner.horizon=time --set planner.prediction_s=0.1"
+  "hall_obs_lidar_mid_s1|$M/hallway.yaml|--seed 1 --set map=observed --set planner.horizon=frontier_midpoint"
+  "hall_obs_lidar_pred_s1|$M/hallway.yaml|--seed 1 --set map=observed --set planner.horizon=frontier_prediction"
+  "hall_obs_stereo_mid_s1|$M/hallway.yaml|--seed 1 --set map=observed --set sensor=stereo --set planner.horizon=frontier_midpoint"
+  "hall_obs_stereo_mid_s2|$M/hallway.yaml|--seed 2 --set map=observed --set sensor=stereo --set planner.horizon=frontier_midpoint"
+  "hall_obs_stereo_pred_s1|$M/hallway.yaml|--seed 1 --set map=observed --set sensor=stereo --set planner.horizon=frontier_prediction"
+  "hall_obs_stereo_time_pred_s3|$M/hallway.yaml|--seed 3 --set map=observed --set sensor=stereo --set planner.horizon=time --set planner.prediction_s=0.05"
+  "hall_ch7_ukf_stereo_mid_s1|$M/hallway.yaml|--seed 1 --set map=observed --set sensor=stereo --set estimator=ukf --set planner.horizon=frontier_midpoint"
+  "hall_obs_imu_lidar_mid_s1|$M/hallway.yaml|--seed 1 --set map=observed --set estimator=imu --set planner.horizon=frontier_midpoint"
+  "hall_known_inject_s1|$M/hallway.yaml|--seed 1 --inject overrun:planning:every=7:ms=250"
+  "default_s1|$M/default.yaml|--seed 1"
+  "default_s2|$M/default.yaml|--seed 2"
+  "uturn_obs_lidar_pred_s3|$M/u_turn.yaml|--seed 3 --set map=observed --set planner.horizon=frontier_prediction"
+  "uturn_obs_stereo_mid_s5|$M/u_turn.yaml|--seed 5 --set map=observed --set sensor=stereo --set planner.horizon=frontier_midpoint"
+  "zigzag_obs_lidar_mid_s1|$M/zigzag.yaml|--seed 1 --set map=observed --set planner.horizon=frontier_midpoint"
+  "zigzag_obs_stereo_pred_s2|$M/zigzag.yaml|--seed 2 --set map=observed --set sensor=stereo --set planner.horizon=frontier_prediction"
+  "sbend_known_s1|$M/s_bend.yaml|--seed 1"
+  "straight_known_ukf_s1|$M/straight_features.yaml|--seed 1 --set estimator=ukf"
+  "circuit_known_s1|$M/circuit.yaml|--seed 1"
+)
+
+usage() {
+  sed -n '2,10p' "$0" >&2
+  exit 2
+}
+
+fly_one() {
+  local bin="$1" out="$2" spec="$3"
+  local name mission extra
+  IFS='|' read -r name mission extra <<<"$spec"
+  # shellcheck disable=SC2086
+  if ! "$bin" run "$mission" --clock lockstep --no-dds --quiet --out "$out/$name" $extra >"$out/$name.log" 2>&1; then
+    echo "identity: $name failed (see $out/$name.log)" >&2
+    return 1
+  fi
+}
+
+# plans.csv without the wall-time columns (solve_ms, cycle_ms, rrt_ms): those are measured.
+plans_without_times() {
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /_ms$/) drop[i] = 1 }
+           { line = ""; for (i = 1; i <= NF; i++) if (!(i in drop)) line = line $i ","; print line }' "$1"
+}
+
+case "${1:-}" in
+  run)
+    [ $# -ge 3 ] || usage
+    bin="$(realpath "$2")"
+    out="$3"
+    jobs="${4:-2}"
+    mkdir -p "$out"
+    export -f fly_one
+    start=$(date +%s)
+    printf '%s\n' "${FLIGHTS[@]}" | xargs -d '\n' -P "$jobs" -I{} bash -c 'fly_one "$0" "$1" "$2"' "$bin" "$out" {}
+    echo "identity: ${#FLIGHTS[@]} flights in $(( $(date +%s) - start )) s into $out"
+    ;;
+  compare)
+    [ $# -eq 3 ] || usage
+    a="$2"; b="$3"
+    differ=0
+    for spec in "${FLIGHTS[@]}"; do
+      name="${spec%%|*}"
+      for f in trajectory.csv events.jsonl map.bt; do
+        if [ -e "$a/$name/$f" ] || [ -e "$b/$name/$f" ]; then
+          if ! cmp -s "$a/$name/$f" "$b/$name/$f"; then
+            echo "DIFFERS: $name/$f"
+            differ=1
+          fi
+        fi
+      done
+      if [ -e "$a/$name/plans.csv" ] || [ -e "$b/$name/plans.csv" ]; then
+        if ! cmp -s <(plans_without_times "$a/$name/plans.csv") <(plans_without_times "$b/$name/plans.csv"); then
+          echo "DIFFERS: $name/plans.csv (without wall times)"
+          differ=1
+        fi
+      fi
+    done
+    if [ "$differ" -eq 0 ]; then
+      echo "identity: all ${#FLIGHTS[@]} flights byte-identical ($a vs $b)"
+    fi
+    exit "$differ"
+    ;;
+  *) usage ;;
+esac
