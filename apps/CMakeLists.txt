@@ -2,8 +2,13 @@
 # tests can drive the commands in-process.
 file(GLOB AEROBAT_APP_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM AEROBAT_APP_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+# The default task timing lives in config/tasks.yaml and is compiled in (task_defaults.hpp).
+set(AEROBAT_TASKS_YAML_FILE ${PROJECT_SOURCE_DIR}/config/tasks.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${AEROBAT_TASKS_YAML_FILE})
+file(READ ${AEROBAT_TASKS_YAML_FILE} AEROBAT_TASKS_YAML)
+configure_file(src/task_defaults_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/task_defaults_yaml.cpp @ONLY)
 aerobat_add_module(app
-  SOURCES ${AEROBAT_APP_SRCS}
+  SOURCES ${AEROBAT_APP_SRCS} ${CMAKE_CURRENT_BINARY_DIR}/task_defaults_yaml.cpp
   PUBLIC_DEPS aerobat::core aerobat::middleware aerobat::dds aerobat::sim aerobat::estimation aerobat::mapping
               aerobat::planning aerobat::control
   PRIVATE_DEPS aerobat_opencv aerobat_octomap)

@@ -99,10 +99,10 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
   while (!c.done()) {
     const std::string& a = c.next();
     if (a == "--clock") {
-      r.clock = c.value(a);
-      if (r.clock != "realtime" && r.clock != "lockstep") {
-        throw ConfigError("--clock: '" + r.clock + "' is not allowed (allowed: realtime, lockstep)");
-      }
+      const std::string& v = c.value(a);
+      const auto clock = core::parseEnum(core::kClockKindNames, v);
+      if (!clock) throw ConfigError("--clock: '" + v + "' is not allowed (allowed: realtime, lockstep)");
+      r.clock = *clock;
     } else if (a == "--seed") {
       r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, 2'000'000'000));
     } else if (a == "--out") {
@@ -114,6 +114,12 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
       r.injections.push_back(parseInjection(c.value(a)));
     } else if (a == "--no-dds") {
       r.no_dds = true;
+    } else if (a == "--print-wiring" || a == "--print-wiring=text") {
+      r.print_wiring = RunArgs::PrintWiring::kText;
+    } else if (a == "--print-wiring=mermaid") {
+      r.print_wiring = RunArgs::PrintWiring::kMermaid;
+    } else if (a.rfind("--print-wiring=", 0) == 0) {
+      throw ConfigError("--print-wiring: '" + a.substr(15) + "' is not allowed (allowed: text, mermaid)");
     } else if (a == "--quiet") {
       r.quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -258,6 +264,7 @@ const char* usageText() {
 usage:
   aerobat run [MISSION.yaml] [--clock realtime|lockstep] [--seed N] [--out DIR]
               [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--no-dds] [--quiet]
+              [--print-wiring[=text|mermaid]]
   aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
               [--jobs J] [--seed N] --out DIR
   aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json] [--trace FILE]
@@ -265,6 +272,8 @@ usage:
   aerobat trim AIRFRAME.yaml --speed V
 
 `run` without a mission flies config/missions/default.yaml in real time.
+`run --print-wiring` prints the mission's tasks and channels (who produces and who consumes
+each) and exits without flying; `=mermaid` prints the same graph as a Mermaid flowchart.
 )";
 }
 

@@ -7,25 +7,25 @@
 
 namespace aerobat::apps {
 
-EstimationTask::EstimationTask(const Mission& mission, Channels& channels)
-    : middleware::Task(mission.task("estimation")), mission_(mission), ch_(channels) {
-  if (mission.estimator == "imu") estimator_ = std::make_unique<estimation::ImuDeadReckoning>();
-  if (mission.estimator == "ukf") estimator_ = std::make_unique<estimation::SUkfLg>(mission.estimation);
+EstimationTask::EstimationTask(const middleware::TaskConfig& config, const Options& options, Ports ports)
+    : middleware::Task(config), ports_(std::move(ports)) {
+  if (options.estimator == core::EstimatorKind::kImu) estimator_ = std::make_unique<estimation::ImuDeadReckoning>();
+  if (options.estimator == core::EstimatorKind::kUkf) estimator_ = std::make_unique<estimation::SUkfLg>(options.ukf);
 }
 
 void EstimationTask::feedSensors(core::TimeNs t_release_ns) {
   // Time order; at equal times the IMU sample first (the filter waits for it anyway).
   while (true) {
-    core::ImuSample* s = ch_.imu.front();
-    FramePtr* f = ch_.frames_to_estimation.front();
+    core::ImuSample* s = ports_.imu.front();
+    FramePtr* f = ports_.frames.front();
     if (!s && !f) return;
     const bool imu_first = s && (!f || !*f || s->header.t_sample_ns <= (*f)->header.t_sample_ns);
     if (imu_first) {
       estimator_->addImu(*s);
-      ch_.imu.pop();
+      ports_.imu.pop();
     } else {
       if (*f) estimator_->addFrame(**f);
-      ch_.frames_to_estimation.pop();
+      ports_.frames.pop();
     }
     if (estimator_->status().health == estimation::EstimatorHealth::kDiverged) {
       handleDivergence(t_release_ns);
@@ -44,23 +44,21 @@ void EstimationTask::handleDivergence(core::TimeNs t_release_ns) {
   // Fits core::Event's 95 characters with the longest reason.
   const std::string detail =
       std::string("diverged (") + estimation::reasonName(st.reason) + "); restarted from last healthy estimate";
-  emitEvent(ch_.estimation_events, core::EventKind::kEstimatorReset,
+  emitEvent(ports_.events, core::EventKind::kEstimatorReset,
             st.t_diverged_ns != 0 ? st.t_diverged_ns : t_release_ns, "estimation", detail,
             static_cast<double>(divergences_), cycle_);
 }
 
 void EstimationTask::step(core::TimeNs t_release_ns) {
   ++cycle_;
-  const auto truth = ch_.truth_to_estimation.read();
+  const auto truth = ports_.truth.read();
   if (truth.generation == 0) return;  // the sim has not produced anything yet
   const TruthSample& t = truth.value;
   if (!estimator_) {
     pending_.x = t.x;
     pending_.header.t_sample_ns = t.header.t_sample_ns;
-    while (ch_.imu.tryPop()) {
-    }  // the pass-through uses no sensor
-    while (ch_.frames_to_estimation.tryPop()) {
-    }
+    ports_.imu.drain();  // the pass-through uses no sensor
+    ports_.frames.drain();
   } else {
     if (!initialised_) {
       // Like the thesis, the filter starts from the known initial state.
@@ -83,10 +81,10 @@ void EstimationTask::step(core::TimeNs t_release_ns) {
 void EstimationTask::commit(core::TimeNs t_visible_ns) {
   if (!have_pending_) return;
   pending_.header.t_publish_ns = t_visible_ns;
-  ch_.estimate_to_control.write(pending_);
-  ch_.estimate_to_planning.write(pending_);
-  ch_.estimate_to_mapping.write(pending_);
-  (void)ch_.estimate_log.tryPush(pending_);
+  ports_.to_control.write(pending_);
+  ports_.to_planning.write(pending_);
+  ports_.to_mapping.write(pending_);
+  (void)ports_.log.tryPush(pending_);
   have_pending_ = false;
 }
 

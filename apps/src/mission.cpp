@@ -4,44 +4,12 @@
 
 #include "aerobat/core/config.hpp"
 #include "aerobat/dds/participant.hpp"
+#include "aerobat/planning/mode_defaults.hpp"
 
 namespace aerobat::apps {
 
 using core::ConfigError;
 using core::ConfigNode;
-
-namespace {
-/// Default estimation deadline for `estimator: ukf`, ms (see defaultTaskConfig).
-constexpr double kUkfEstimationDeadlineMs = 10.0;
-constexpr int kEstimationCpu = 1;
-}  // namespace
-
-middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator) {
-  // Placement on 2 cores: CPU 0 runs the sim and control at 100 Hz; CPU 1 estimation and the
-  // heavy, slower work (mapping, planning). Monitor and telemetry float. Priorities only take
-  // effect where SCHED_FIFO is permitted. Control outranks the sim: the sim stands in for the
-  // physical world and renders stereo frames for 3-6 ms inside its cycle, which at a lower
-  // control priority delayed control past its 5 ms deadline in 28-31 % of ukf cycles. Running
-  // first at a shared release, control uses the previous cycle's estimate -- as in lockstep,
-  // where the estimate becomes visible at release + its deadline.
-  using middleware::TaskConfig;
-  if (name == "sim") return TaskConfig::make(name, 100.0, 10.0, 90, 0);
-  if (name == "estimation") {
-    // S-UKF-LG runs its image front end and MSCKF update in the cycle a frame arrives (every
-    // third or fourth cycle, 4-6 ms; README, estimation). Deadline = the period: control, its
-    // first reader, releases one period later anyway. CPU 1 for every estimator: on CPU 0 it
-    // waits behind the sim's stereo render (prio 90, up to 11 ms): the ukf overran its period,
-    // and even the microsecond baselines missed their 5 ms deadline in 17-314 of ~1260 cycles of
-    // a real-time stereo flight (1 with CPU 1). On CPU 1 it only preempts planning and mapping.
-    return TaskConfig::make(name, 100.0, estimator == "ukf" ? kUkfEstimationDeadlineMs : 5.0, 70, kEstimationCpu);
-  }
-  if (name == "mapping") return TaskConfig::make(name, 20.0, 50.0, 50, 1);
-  if (name == "planning") return TaskConfig::make(name, 5.0, 200.0, 40, 1);
-  if (name == "control") return TaskConfig::make(name, 100.0, 5.0, 95, 0);
-  if (name == "monitor") return TaskConfig::make(name, 10.0, 100.0, 30, -1);
-  if (name == "telemetry") return TaskConfig::make(name, 20.0, 50.0, 0, -1);
-  throw ConfigError("unknown task '" + name + "'");
-}
 
 namespace {
 
@@ -68,48 +36,17 @@ void checkRates(const ConfigNode& root, const Mission& m) {
   if (m.camera.rate_hz > sim_hz) root.fail("sensors.camera.rate_hz", "must not exceed the sim rate");
 }
 
-/// mapping: block and planner.prediction_s (thesis §6.2–6.4).
+/// mapping: block, the frontier horizon keys and planner.prediction_s (thesis §6.2–6.4).
 void readMapping(const ConfigNode& root, Mission& m) {
   m.mapping = mapping::MappingOptions::fromConfig(root.child("mapping"));
   m.nmpc.frontier.search = m.mapping.frontier;
   const ConfigNode planner = root.child("planner");
-  m.nmpc.frontier.max_horizon_s = planner.getNumber("frontier_max_horizon_s", 1.5, 0.0, 10.0);
-  // 1.2 s, not 0.8 s: LIDAR's 60 deg fan sees the side of a corner only once in it, and at 0.8 s
-  // it reached u_turn's second corner and zigzag's first too fast to turn (seeds 1-50: 44/50
-  // and 43/50; 47/50 and 47/50 at 1.2 s; README, mapping).
-  m.nmpc.frontier.approach_time_s = planner.getNumber("frontier_approach_time_s", 1.2, 0.0, 10.0);
-  m.nmpc.frontier.intersection_clearance_m = planner.getNumber("frontier_intersection_clearance_m", 1.0, 0.0, 10.0);
-  const bool frontier_prediction = m.nmpc.geometry.horizon.method == planning::HorizonMethod::kFrontierPrediction;
-  m.prediction_s = planner.getNumber("prediction_s", frontier_prediction ? 0.1 : 0.0, 0.0, 2.0);
-  // Unknown space counts as free for the RRT: a single tree picks its exit from the known
-  // pocket at random, and the fast path then keeps it (NmpcPlanner, best of N). For an
-  // observed map the planner regrows the RRT every cycle as the thesis does, best of 8 with
-  // unknown stretches weighted 2x, unless the mission says otherwise. Every horizon method
-  // gets the same planner.
-  if (m.map == "observed") {
-    if (!planner.has("rrt_attempts")) m.nmpc.rrt_attempts = 8;
-    if (!planner.has("rrt_unknown_weight")) m.nmpc.rrt_unknown_weight = 2.0;
-    if (!planner.has("reuse_rrt_path")) m.nmpc.reuse_rrt_path = false;
-    // A map that grows moves the horizon by metres between cycles, so cold starts are common:
-    // they take 40–55 LM iterations (measured on stereo hallway launches), more than the 4 × 15
-    // a known map needs. Every horizon method gets the same budget; planner.max_iterations: 15
-    // is the thesis-like cap (README, Table 6.1).
-    if (!planner.has("max_iterations")) m.nmpc.transcription.max_iterations = 32;
-    // Stereo: cold starts from the RRT guide, not warm starts from the previous plan. Its map
-    // reaches 5 m ahead, so the horizon jumps as walls come into view, and a seed that aims
-    // at the last horizon kept the solver off for 132 iterations while the vehicle flew on
-    // into a wall (thesis ch. 1 names this risk of warm starts in unknown space). LIDAR sees
-    // 10 m ahead in a 60 deg fan: its horizon moves smoothly, and round a corner whose side it
-    // has not seen the guide is a poorer seed than the turn already planned. Lockstep, seeds
-    // 1-10, both frontier methods (README, mapping): stereo on 5 worlds 84/100 warm, 100/100
-    // cold; LIDAR on hallway, u_turn and zigzag 59/60 warm, 46/60 cold (zigzag 10/20). Known
-    // maps keep warm starts.
-    if (!planner.has("warm_start")) m.nmpc.transcription.warm_start = m.sensor != "stereo";
-  }
-  // A known map has no unknown cells: the known-space field would equal the map's own.
-  if (m.map != "observed") m.nmpc.known_space = false;
-  if (m.prediction_s > 0.0 && m.map != "observed") {
-    planner.fail("prediction_s", "map prediction needs map: observed (got map: " + m.map + ")");
+  m.nmpc.frontier.readConfig(planner);
+  m.prediction_s =
+      planner.getNumber("prediction_s", planning::defaultPredictionS(m.nmpc.geometry.horizon.method), 0.0, 2.0);
+  planning::applyModeDefaults(m.nmpc, planner, m.map, m.sensor);
+  if (m.prediction_s > 0.0 && m.map != core::MapMode::kObserved) {
+    planner.fail("prediction_s", "map prediction needs map: observed (got map: " + std::string(core::name(m.map)) + ")");
   }
 }
 
@@ -142,9 +79,9 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.perturbation.position_m = pert.getNumber("position_m", 0.2, 0.0, 5.0);
   m.perturbation.orientation_rad = pert.getNumber("orientation_rad", 0.1, 0.0, 1.0);
   m.time_limit_s = root.getNumber("time_limit_s", 60.0, 0.1, 3600.0);
-  m.sensor = root.getEnum("sensor", "lidar", {"lidar", "stereo"});
-  m.map = root.getEnum("map", "known", {"known", "observed"});
-  m.estimator = root.getEnum("estimator", "truth", {"truth", "imu", "ukf"});
+  m.sensor = root.getEnum("sensor", core::SensorKind::kLidar, core::kSensorKindNames);
+  m.map = root.getEnum("map", core::MapMode::kKnown, core::kMapModeNames);
+  m.estimator = root.getEnum("estimator", core::EstimatorKind::kTruth, core::kEstimatorKindNames);
   m.sim_substeps = static_cast<int>(root.child("sim").getInt("substeps", 4, 1, 100));
 
   const ConfigNode sensors = root.child("sensors");
@@ -184,8 +121,6 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   // The plan becomes visible at the planning deadline (lockstep) or earlier (real time): start
   // it where the vehicle will be then, unless the mission says otherwise.
   if (!root.child("planner").has("latency_s")) m.nmpc.latency_s = m.task("planning").deadlineMs() / 1000.0;
-  // Off by default: over hallway seeds 1-40 with ukf, 0.1 m traded second-corner failures
-  // (estimate error) for first-corner ones (a tighter corridor), 37/40 either way (README).
   m.estimation_margin_m = root.child("planner").getNumber("estimation_margin_m", 0.0, 0.0, 2.0);
   root.rejectUnknownKeys();
 
@@ -222,14 +157,19 @@ std::string Mission::describe() const {
   os << "  start [" << start.position_W.transpose() << "] yaw " << start.yaw_rad << " rad at " << start.speed_mps
      << " m/s; goal [" << goal.position_W.transpose() << "] ±" << goal.tolerance_m << " m; limit " << time_limit_s
      << " s\n";
-  os << "  sensor " << sensor << ", map " << map << ", estimator " << estimator << "\n";
+  os << "  sensor " << core::name(sensor) << ", map " << core::name(map) << ", estimator " << core::name(estimator)
+     << "\n";
   os << "  planner horizon " << planning::horizonMethodName(nmpc.geometry.horizon.method) << ", prediction "
      << prediction_s << " s\n";
-  if (map == "observed") {
-    std::istringstream lines(mapping.describe());
+  os << "  planner RRT attempts " << nmpc.rrt_attempts << " (unknown weight " << nmpc.rrt_unknown_weight
+     << "), path reuse " << (nmpc.reuse_rrt_path ? "on" : "off") << ", transcription " << nmpc.transcription.max_iterations
+     << " iterations, " << (nmpc.transcription.warm_start ? "warm" : "cold") << " starts, known space "
+     << (nmpc.known_space ? "on" : "off") << "\n";
+  if (map == core::MapMode::kObserved) {
+    std::istringstream lines(mapping.describe() + nmpc.frontier.describe());
     for (std::string line; std::getline(lines, line);) os << "  " << line << "\n";
   }
-  if (estimator == "ukf") os << "  " << estimation.describe() << "\n";
+  if (estimator == core::EstimatorKind::kUkf) os << "  " << estimation.describe() << "\n";
   if (estimation_margin_m > 0.0) {
     os << "  planner clearance +" << estimation_margin_m << " m for the estimate's error (RRT radius "
        << nmpc.geometry.rrt.radius_m << " m, transcription radius " << nmpc.transcription.obstacle_radius_m << " m)\n";

@@ -5,13 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "aerobat/apps/control_task.hpp"
-#include "aerobat/apps/estimation_task.hpp"
-#include "aerobat/apps/mapping_task.hpp"
-#include "aerobat/apps/planning_task.hpp"
-#include "aerobat/apps/sim_task.hpp"
-#include "aerobat/apps/telemetry_task.hpp"
-#include "aerobat/middleware/deadline_monitor.hpp"
+#include "aerobat/apps/stack.hpp"
 #include "aerobat/middleware/make_executor.hpp"
 
 #include <opencv2/core/utility.hpp>
@@ -91,31 +85,30 @@ TimingHistogram histogramOf(const middleware::LatencyHistogram& h) {
 
 RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog* log_out) {
   Mission lockstep_copy;
-  if (args.clock == "lockstep") {
+  const bool lockstep = args.clock == core::ClockKind::kLockstep;
+  if (lockstep) {
     // Virtual time: wall-clock caps would make results depend on the machine's load. Iteration
     // caps alone end the solves, so one seed gives bit-identical runs.
     lockstep_copy = mission_in;
     lockstep_copy.nmpc.geometry.rrt.time_cap_ms = 0.0;
     lockstep_copy.nmpc.transcription.max_solve_ms = 0.0;
   }
-  const Mission& mission = args.clock == "lockstep" ? lockstep_copy : mission_in;
+  const Mission& mission = lockstep ? lockstep_copy : mission_in;
   // OpenCV's parallel_for_ pool (KLT in the estimator's front end, StereoBM in mapping) would
   // spread each call over worker threads the runtime does not own: unpinned, not SCHED_FIFO,
   // landing on the core of the 100 Hz loop. Image work runs sequentially in the calling task's
   // thread instead (process-wide; bench_estimation measures both settings).
   cv::setNumThreads(0);
-  auto executor = middleware::makeExecutor(args.clock);
-  auto channels = std::make_unique<Channels>();
-  SimTask sim(mission, *channels, [&executor] { executor->requestStop(); });
-  EstimationTask estimation(mission, *channels);
-  MappingTask mapping(mission, *channels);
-  PlanningTask planning(mission, *channels);
-  ControlTask control(mission, *channels);
-  middleware::DeadlineMonitor monitor(*executor, mission.task("monitor"));
+  auto executor = middleware::makeExecutor(core::name(args.clock));
   std::string dds_status;
   bool dds_failed = false;
   auto dds = startDds(mission, args, dds_status, dds_failed);
-  TelemetryTask telemetry(mission, *channels, *executor, monitor.events(), args.quiet, std::move(dds));
+  const std::unique_ptr<Stack> stack =
+      buildStack(mission, StackEnv{.executor = *executor,
+                                   .request_stop = [&executor] { executor->requestStop(); },
+                                   .dds = std::move(dds),
+                                   .quiet = args.quiet});
+  TelemetryTask& telemetry = *stack->telemetry;
   if (dds_failed) {
     core::Event e;
     e.kind = core::EventKind::kDdsUnavailable;
@@ -125,19 +118,13 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   }
   if (!args.quiet) {
     std::printf("  DDS: %s\n", dds_status.c_str());
-    std::printf("flying (%s clock)...\n", args.clock.c_str());
+    std::printf("flying (%s clock)...\n", std::string(core::name(args.clock)).c_str());
     std::fflush(stdout);
   } else if (dds_failed) {
     std::fprintf(stderr, "aerobat: DDS %s\n", dds_status.c_str());
   }
   // Tie order in lockstep = add order: the sim samples the world first, telemetry drains last.
-  executor->add(sim);
-  executor->add(estimation);
-  executor->add(mapping);
-  executor->add(planning);
-  executor->add(control);
-  executor->add(monitor);
-  executor->add(telemetry);
+  for (middleware::Task* task : stack->tasks()) executor->add(*task);
   for (const auto& inj : args.injections) {
     executor->injectOverrun(inj.task, static_cast<std::uint64_t>(inj.every),
                             static_cast<core::TimeNs>(inj.extra_ms * static_cast<double>(core::kNsPerMs)));
@@ -154,13 +141,14 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
     executor->run(core::secondsToNs(mission.time_limit_s + 1.0));
   }
 
+  const SimTask& sim = *stack->sim;
   RunSummary s;
   s.mission = mission.name;
   s.seed = mission.seed;
-  s.clock = std::string(executor->kind());
+  s.clock = args.clock;
   Outcome o = sim.outcome();
   if (o == Outcome::kRunning) o = g_interrupted.load() ? Outcome::kAborted : Outcome::kTimeout;
-  s.outcome = outcomeName(o);
+  s.outcome = o;
   s.success = o == Outcome::kReached;
   s.goal_distance_m = (sim.state().segment<3>(core::sx::kPos) - mission.goal.position_W).norm();
   s.flight_time_s = sim.flightTimeS();
@@ -170,11 +158,12 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   for (std::size_t i = 0; i < executor->taskCount(); ++i) s.histograms.push_back(histogramOf(executor->stats(i).execTime()));
   s.setup_report = executor->setupReport();
   s.estimator = mission.estimator;
-  s.divergences = estimation.divergences();
-  s.frames_dropped = channels->frames_to_estimation.rejectedPushes();
+  s.divergences = stack->estimation->divergences();
+  s.frames_dropped = stack->channels->frames_to_estimation.q.rejectedPushes();
   s.dds_active = telemetry.ddsActive();
   summariseLog(telemetry.log(), s);
-  if (mission.map == "observed") {
+  if (mission.map == core::MapMode::kObserved) {
+    const MappingTask& mapping = *stack->mapping;
     s.observed_map = true;
     s.map_updates = static_cast<long long>(mapping.updateTimesMs().size());
     s.map_update_p50_ms = percentile(mapping.updateTimesMs(), 0.5);
@@ -185,6 +174,17 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   return s;
 }
 
+namespace {
+/// `--print-wiring`: the stack this mission would fly, built but never run.
+void printWiring(const Mission& mission, const RunArgs& args) {
+  auto executor = middleware::makeExecutor(core::name(args.clock));
+  const std::unique_ptr<Stack> stack =
+      buildStack(mission, StackEnv{.executor = *executor, .request_stop = [] {}, .dds = nullptr, .quiet = true});
+  const bool mermaid = args.print_wiring == RunArgs::PrintWiring::kMermaid;
+  std::fputs((mermaid ? stack->wiring.mermaid() : stack->wiring.text()).c_str(), stdout);
+}
+}  // namespace
+
 int runCommand(const RunArgs& args) {
   const Mission mission = loadMission(args.mission, args.sets, args.seed);
   for (const auto& inj : args.injections) {
@@ -193,6 +193,10 @@ int runCommand(const RunArgs& args) {
     if (!known) {
       throw core::ConfigError("--inject: unknown task '" + inj.task + "' (allowed: " + core::joinWords(kTaskNames) + ")");
     }
+  }
+  if (args.print_wiring != RunArgs::PrintWiring::kNone) {
+    printWiring(mission, args);
+    return 0;
   }
   if (!args.quiet) {
     std::printf("%s", mission.describe().c_str());

@@ -179,16 +179,17 @@ void writeMapBt(const std::filesystem::path& p, const Mission& mission, const Fl
 
 ReportData reportData(const Mission& mission, const FlightLog& log, const RunSummary& s) {
   ReportData d;
-  d.title = "aerobat — " + s.mission + " (seed " + std::to_string(s.seed) + ", " + s.clock + ")";
+  d.title = "aerobat — " + s.mission + " (seed " + std::to_string(s.seed) + ", " + std::string(core::name(s.clock)) + ")";
   char buf[256];
   std::snprintf(buf, sizeof(buf), "outcome %s, flight %.2f s, goal distance %.2f m, min clearance %.2f m",
-                s.outcome.c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
+                std::string(core::name(s.outcome)).c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
   d.notes.emplace_back(buf);
   std::snprintf(buf, sizeof(buf), "sensor %s, map %s, estimator %s; plans %lld (feasible %lld), solve p50 %.1f ms",
-                mission.sensor.c_str(), mission.map.c_str(), mission.estimator.c_str(), s.solves, s.feasible,
+                std::string(core::name(mission.sensor)).c_str(), std::string(core::name(mission.map)).c_str(),
+                std::string(core::name(mission.estimator)).c_str(), s.solves, s.feasible,
                 s.solve_p50_ms);
   d.notes.emplace_back(buf);
-  if (mission.estimator != "truth") {
+  if (mission.estimator != core::EstimatorKind::kTruth) {
     std::snprintf(buf, sizeof(buf), "estimation: position RMSE %.3f m, final error %.3f m, divergences %llu",
                   s.position_rmse_m, s.final_position_error_m, static_cast<unsigned long long>(s.divergences));
     d.notes.emplace_back(buf);
@@ -202,7 +203,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
   d.true_walls.cells.resize(w.occupancy().size());
   for (std::size_t i = 0; i < w.occupancy().size(); ++i) d.true_walls.cells[i] = w.occupancy()[i] ? 2 : 0;
   for (const auto& t : log.truth) d.flown.emplace_back(t.x[0], t.x[1]);
-  if (mission.estimator != "truth") {
+  if (mission.estimator != core::EstimatorKind::kTruth) {
     for (const auto& e : log.estimates) d.estimated.emplace_back(e.x[0], e.x[1]);
     bool have_cov = false;
     for (const auto& e : log.estimates) have_cov = have_cov || e.cov_diag.tail<3>().sum() > 0.0;
@@ -214,7 +215,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
         if (have_cov) d.position_3sigma_m.push_back(3.0 * std::sqrt(std::max(0.0, e.cov_diag.tail<3>().sum())));
       }
     }
-    d.estimator = mission.estimator;
+    d.estimator = std::string(core::name(mission.estimator));
   }
   const std::size_t keep = 12;  // the last few plans' paths, so the picture stays legible
   for (std::size_t i = 0; i < log.plans.size(); ++i) {
@@ -232,7 +233,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
       d.smoothed_paths.push_back(std::move(sm));
     }
   }
-  if (mission.map == "observed" && log.map && !log.map->grid().empty()) {
+  if (mission.map == core::MapMode::kObserved && log.map && !log.map->grid().empty()) {
     // Observed cells and the frontiers of the final map, searched from the final position.
     const mapping::OccupancyGrid2D& g = log.map->grid();
     d.observed.width = g.width();
@@ -253,7 +254,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
   d.start = mission.start.position_W.head<2>();
   d.goal = mission.goal.position_W.head<2>();
   d.goal_tolerance_m = mission.goal.tolerance_m;
-  if (s.outcome == "collided") d.collisions.emplace_back(s.collision_p_W.head<2>());
+  if (s.outcome == core::Outcome::kCollided) d.collisions.emplace_back(s.collision_p_W.head<2>());
   for (std::size_t i = 0; i < s.tasks.size(); ++i) {
     const auto& t = s.tasks[i];
     TaskTiming tt;
@@ -306,15 +307,15 @@ std::string summaryJson(const RunSummary& s) {
   w.beginObject()
       .field("mission", s.mission)
       .field("seed", static_cast<unsigned long long>(s.seed))
-      .field("clock", s.clock)
-      .field("outcome", s.outcome)
+      .field("clock", std::string(core::name(s.clock)))
+      .field("outcome", std::string(core::name(s.outcome)))
       .field("success", s.success)
       .field("goal_distance_m", s.goal_distance_m)
       .field("flight_time_s", s.flight_time_s)
       .field("min_clearance_m", s.min_clearance_m);
   w.key("estimation")
       .beginObject()
-      .field("estimator", s.estimator)
+      .field("estimator", std::string(core::name(s.estimator)))
       .field("position_rmse_m", s.position_rmse_m)
       .field("final_position_error_m", s.final_position_error_m)
       .field("divergences", static_cast<unsigned long long>(s.divergences))
@@ -363,13 +364,14 @@ void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, c
 
 void printSummaryTable(const RunSummary& s) {
   std::printf("\n%s: %s after %.2f s (goal distance %.2f m, min clearance %.2f m)\n", s.mission.c_str(),
-              s.outcome.c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
+              std::string(core::name(s.outcome)).c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
   if (s.solves > 0) {
     std::printf("planner: %lld solves, %lld feasible, solve p50 %.2f ms p99 %.2f ms\n", s.solves, s.feasible,
                 s.solve_p50_ms, s.solve_p99_ms);
   }
-  if (s.estimator != "truth" && !s.estimator.empty()) {
-    std::printf("estimation (%s): position RMSE %.3f m, final error %.3f m, divergences %llu\n", s.estimator.c_str(),
+  if (s.estimator != core::EstimatorKind::kTruth) {
+    std::printf("estimation (%s): position RMSE %.3f m, final error %.3f m, divergences %llu\n",
+                std::string(core::name(s.estimator)).c_str(),
                 s.position_rmse_m, s.final_position_error_m, static_cast<unsigned long long>(s.divergences));
   }
   std::printf("%-11s %8s %9s %8s %7s %8s %10s %10s %10s %10s\n", "task", "rate_hz", "deadline", "cycles", "misses",

@@ -2,23 +2,19 @@
 
 namespace aerobat::apps {
 
-TelemetryTask::TelemetryTask(const Mission& mission, Channels& channels, const middleware::Executor& executor,
-                             middleware::DeadlineMonitor::EventQueue& monitor_events, bool quiet,
-                             std::unique_ptr<DdsBridge> dds)
-    : middleware::Task(mission.task("telemetry")),
-      mission_(mission),
-      ch_(channels),
+TelemetryTask::TelemetryTask(const middleware::TaskConfig& config, const Options& options, Ports ports,
+                             const middleware::Executor& executor, std::unique_ptr<DdsBridge> dds)
+    : middleware::Task(config),
+      o_(options),
+      ports_(std::move(ports)),
       executor_(executor),
-      monitor_events_(monitor_events),
-      quiet_(quiet),
       next_print_(std::chrono::steady_clock::now() + std::chrono::seconds(1)),
       dds_(std::move(dds)),
-      stats_period_ns_(core::periodFromRateHz(mission.dds.task_stats_hz)),
-      map_period_ns_(core::periodFromRateHz(mission.dds.map_hz)) {
-  const auto n = static_cast<std::size_t>(mission.time_limit_s * mission.task("sim").rateHz()) + 16;
-  log_.truth.reserve(n);
-  log_.estimates.reserve(n);
-  log_.commands.reserve(n);
+      stats_period_ns_(core::periodFromRateHz(options.task_stats_hz)),
+      map_period_ns_(core::periodFromRateHz(options.map_hz)) {
+  log_.truth.reserve(options.reserve_samples);
+  log_.estimates.reserve(options.reserve_samples);
+  log_.commands.reserve(options.reserve_samples);
 }
 
 namespace {
@@ -32,21 +28,21 @@ void drainInto(Q& q, V& out) {
 }  // namespace
 
 void TelemetryTask::drainAll() {
-  drainInto(ch_.truth_log, log_.truth);
-  drainInto(ch_.estimate_log, log_.estimates);
-  drainInto(ch_.command_log, log_.commands);
-  drainInto(ch_.plan_log, log_.plans);
-  for (EventQueue* q : {&ch_.sim_events, &ch_.estimation_events, &ch_.mapping_events, &ch_.planning_events,
-                        &ch_.control_events}) {
+  drainInto(ports_.truth_log, log_.truth);
+  drainInto(ports_.estimate_log, log_.estimates);
+  drainInto(ports_.command_log, log_.commands);
+  drainInto(ports_.plan_log, log_.plans);
+  for (EventReader* q : {&ports_.sim_events, &ports_.estimation_events, &ports_.planning_events,
+                         &ports_.control_events}) {
     drainInto(*q, log_.events);
   }
-  drainInto(monitor_events_, log_.events);
+  drainInto(ports_.monitor_events, log_.events);
   MapPtr map;
-  if (ch_.map_to_telemetry.tryRead(map) && map) log_.map = std::move(map);
+  if (ports_.map.tryRead(map) && map) log_.map = std::move(map);
 }
 
 void TelemetryTask::printProgress() {
-  if (quiet_ || log_.truth.empty()) return;
+  if (o_.quiet || log_.truth.empty()) return;
   const auto now = std::chrono::steady_clock::now();
   if (now < next_print_) return;
   next_print_ += std::chrono::seconds(1);
@@ -56,7 +52,7 @@ void TelemetryTask::printProgress() {
   std::uint64_t misses = 0;
   for (const auto& s : executor_.snapshots()) misses += s.deadline_misses;
   std::printf("t=%6.2f s  pos [%6.2f %6.2f %5.2f]  goal %6.2f m  speed %5.2f m/s  clearance %5.2f m  misses %llu\n",
-              core::nsToSeconds(t.header.t_sample_ns), p.x(), p.y(), p.z(), (p - mission_.goal.position_W).norm(),
+              core::nsToSeconds(t.header.t_sample_ns), p.x(), p.y(), p.z(), (p - o_.goal_W).norm(),
               t.x.segment<3>(core::sx::kVel).norm(), t.clearance_m, static_cast<unsigned long long>(misses));
   std::fflush(stdout);
 }
@@ -103,8 +99,8 @@ void TelemetryTask::finish() {
   const Marks before = marks();
   drainAll();  // everything the other tasks committed before they stopped
   publish(before, last_release_ns_, true);
-  log_.dropped_logs = ch_.truth_log.rejectedPushes() + ch_.estimate_log.rejectedPushes() +
-                      ch_.command_log.rejectedPushes() + ch_.plan_log.rejectedPushes();
+  log_.dropped_logs = ports_.truth_log.rejectedPushes() + ports_.estimate_log.rejectedPushes() +
+                      ports_.command_log.rejectedPushes() + ports_.plan_log.rejectedPushes();
 }
 
 }  // namespace aerobat::apps

@@ -53,24 +53,25 @@ OctomapMapper::~OctomapMapper() = default;
 OctomapMapper::OctomapMapper(OctomapMapper&&) noexcept = default;
 OctomapMapper& OctomapMapper::operator=(OctomapMapper&&) noexcept = default;
 
-InsertStats OctomapMapper::insertLidarScan(const core::LidarScan& scan) {
+InsertStats OctomapMapper::insertLidarScan(const core::LidarScan& scan, const Eigen::Vector3d& p_SinW,
+                                           double yaw_StoW) {
   Impl& m = *impl_;
   m.hits_W.clear();
   m.free_ends_W.clear();
   const int n = std::min(scan.beam_count, core::LidarScan::kMaxBeams);
   const double r_max = scan.range_max;
   for (int k = 0; k < n; ++k) {
-    const double a = scan.yaw_StoW + scan.angle_min + k * scan.angle_increment;
+    const double a = yaw_StoW + scan.angle_min + k * scan.angle_increment;
     const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
     const double r = scan.ranges[static_cast<std::size_t>(k)];
     if (std::isfinite(r) && r > 0.0 && r < r_max) {
-      m.hits_W.push_back(scan.p_SinW + (r + kFaceNudgeM) * dir);
+      m.hits_W.push_back(p_SinW + (r + kFaceNudgeM) * dir);
     } else if ((std::isnan(r) || r >= r_max) && r_max > 0.0) {
-      m.free_ends_W.push_back(scan.p_SinW + r_max * dir);  // max range (or no return): nothing hit
+      m.free_ends_W.push_back(p_SinW + r_max * dir);  // max range (or no return): nothing hit
     }
     // r <= 0: the sensor is inside a wall (or a bad reading); the beam says nothing.
   }
-  return insertRays(scan.p_SinW, m.hits_W, m.free_ends_W);
+  return insertRays(p_SinW, m.hits_W, m.free_ends_W);
 }
 
 InsertStats OctomapMapper::insertStereoCloud(const StereoCloud& cloud) {

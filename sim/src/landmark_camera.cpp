@@ -25,8 +25,6 @@ void LandmarkCamera::observe(core::TimeNs t_sample_ns, const Eigen::Vector3d& p_
   out.baseline_m = rig_.baseline();
   const CameraPose left = StereoRig::leftPose(p_BinW, yaw);
   const CameraPose right = rig_.rightPose(p_BinW, yaw);
-  out.R_CtoW = left.R_CtoW;
-  out.p_CinW = left.p_CinW;
   out.count = 0;
   out.dropped = 0;
   const double sigma = options_.landmark_noise_sigma;

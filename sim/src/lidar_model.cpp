@@ -19,8 +19,6 @@ void LidarModel::scan(core::TimeNs t_sample_ns, const Eigen::Vector3d& p_SinW, d
                       core::LidarScan& out) noexcept {
   out.header.t_sample_ns = t_sample_ns;
   out.header.seq = seq_++;
-  out.p_SinW = p_SinW;
-  out.yaw_StoW = yaw;
   out.angle_min = angle_min_;
   out.angle_increment = angle_increment_;
   out.range_max = options_.range_m;

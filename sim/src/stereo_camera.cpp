@@ -57,8 +57,6 @@ void StereoCamera::render(core::TimeNs t_sample_ns, const Eigen::Vector3d& p_Bin
   frame.cy = k.cy;
   frame.baseline_m = rig_.baseline();
   const CameraPose left = StereoRig::leftPose(p_BinW, yaw);
-  frame.R_CtoW = left.R_CtoW;
-  frame.p_CinW = left.p_CinW;
   renderView(left, frame.left, truth);
   renderView(rig_.rightPose(p_BinW, yaw), frame.right, nullptr);
 }

@@ -30,6 +30,7 @@
 #include "aerobat/mapping/map_snapshot.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
 #include "aerobat/mapping/stereo_reconstruction.hpp"
+#include "aerobat/sim/camera_rig.hpp"
 #include "aerobat/sim/lidar_model.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
 #include "aerobat/sim/world.hpp"
@@ -102,23 +103,35 @@ std::vector<Pose> flight(double spacing_m) {
   return poses;
 }
 
+/// A scan with the pose it was taken from (a scan carries none).
+struct PosedScan {
+  core::LidarScan scan;
+  Pose pose;
+};
+
 /// LIDAR scans along the flight at 100 Hz and 5 m/s.
-const std::vector<core::LidarScan>& scans() {
-  static const std::vector<core::LidarScan> s = [] {
+const std::vector<PosedScan>& scans() {
+  static const std::vector<PosedScan> s = [] {
     sim::LidarModel lidar(hallway(), sim::LidarOptions{}, 1);
-    std::vector<core::LidarScan> out;
-    for (const Pose& p : flight(0.05)) out.push_back(lidar.scan(0, p.p, p.yaw));
+    std::vector<PosedScan> out;
+    for (const Pose& p : flight(0.05)) out.push_back({lidar.scan(0, p.p, p.yaw), p});
     return out;
   }();
   return s;
 }
 
+/// A frame with the left camera pose it was rendered from (a frame carries none).
+struct PosedFrame {
+  std::shared_ptr<core::StereoFrame> frame;
+  sim::CameraPose cam;
+};
+
 /// Stereo frames along the flight, 0.3 m apart (at 5 m/s the camera's 30 Hz gives 0.17 m).
-const std::vector<std::shared_ptr<core::StereoFrame>>& frames() {
-  static const std::vector<std::shared_ptr<core::StereoFrame>> f = [] {
+const std::vector<PosedFrame>& frames() {
+  static const std::vector<PosedFrame> f = [] {
     sim::StereoCamera cam(hallway(), sim::CameraOptions{}, 1);
-    std::vector<std::shared_ptr<core::StereoFrame>> out;
-    for (const Pose& p : flight(0.3)) out.push_back(cam.render(0, p.p, p.yaw));
+    std::vector<PosedFrame> out;
+    for (const Pose& p : flight(0.3)) out.push_back({cam.render(0, p.p, p.yaw), sim::StereoRig::leftPose(p.p, p.yaw)});
     return out;
   }();
   return f;
@@ -149,7 +162,8 @@ void BM_LidarScanUpdate(benchmark::State& state) {
       state.ResumeTiming();
     }
     const auto t0 = Clock::now();
-    (void)mapper.insertLidarScan(s[i++]);
+    const PosedScan& ps = s[i++];
+    (void)mapper.insertLidarScan(ps.scan, ps.pose.p, ps.pose.yaw);
     const mapping::OccupancyGrid2D& g = mapper.slice(geometry());
     lat.add(Clock::now() - t0);
     benchmark::DoNotOptimize(g.cells().data());
@@ -176,7 +190,8 @@ void BM_LidarScanUpdateWithSnapshot(benchmark::State& state) {
       state.ResumeTiming();
     }
     const auto t0 = Clock::now();
-    (void)mapper.insertLidarScan(s[i++]);
+    const PosedScan& ps = s[i++];
+    (void)mapper.insertLidarScan(ps.scan, ps.pose.p, ps.pose.yaw);
     auto snap = mapping::MapSnapshot::build(mapper.slice(geometry()), mapping::UnknownPolicy::kOccupied, 0, ++seq);
     lat.add(Clock::now() - t0);
     benchmark::DoNotOptimize(snap);
@@ -215,13 +230,14 @@ void BM_StereoFrameUpdate(benchmark::State& state) {
       i = 0;
       state.ResumeTiming();
     }
-    const core::StereoFrame& frame = *f[i++];
+    const core::StereoFrame& frame = *f[i].frame;
+    const sim::CameraPose& cam = f[i++].cam;
     // The disparity alone (the same matching process() runs first), to split the stages.
     const auto t0 = Clock::now();
-    (void)rec.computeDisparity(frame, frame.R_CtoW, disparity);
+    (void)rec.computeDisparity(frame, cam.R_CtoW, disparity);
     const auto t1 = Clock::now();
     const auto c1 = threadCpuNow();
-    (void)rec.process(frame, cloud);  // disparity + reprojection, filters, voxel grid
+    (void)rec.process(frame, cam.R_CtoW, cam.p_CinW, cloud);  // disparity + reprojection, filters, voxel grid
     const auto t2 = Clock::now();
     (void)mapper.insertStereoCloud(cloud);
     const auto t3 = Clock::now();
@@ -274,15 +290,16 @@ void BM_StereoRawInsertPointCloud(benchmark::State& state) {
       i = 0;
       state.ResumeTiming();
     }
-    const core::StereoFrame& frame = *f[i++];
+    const core::StereoFrame& frame = *f[i].frame;
+    const sim::CameraPose& cam = f[i++].cam;
     const auto t0 = Clock::now();
-    (void)rec.rawCloud(frame, frame.R_CtoW, frame.p_CinW, raw);
+    (void)rec.rawCloud(frame, cam.R_CtoW, cam.p_CinW, raw);
     pc.clear();
     pc.reserve(raw.size());
     for (const Eigen::Vector3f& p : raw) pc.push_back(p.x(), p.y(), p.z());
     const auto t1 = Clock::now();
-    tree.insertPointCloud(pc, octomap::point3d(static_cast<float>(frame.p_CinW.x()), static_cast<float>(frame.p_CinW.y()),
-                                               static_cast<float>(frame.p_CinW.z())));
+    tree.insertPointCloud(pc, octomap::point3d(static_cast<float>(cam.p_CinW.x()), static_cast<float>(cam.p_CinW.y()),
+                                               static_cast<float>(cam.p_CinW.z())));
     const auto t2 = Clock::now();
     total.add(t2 - t0);
     t_insert.add(t2 - t1);
@@ -316,7 +333,7 @@ void BM_StereoDisparityAccuracy(benchmark::State& state) {
   for (auto _ : state) {
     const std::size_t k = i++ % fs.size();
     const auto t0 = Clock::now();
-    (void)rec.computeDisparity(*fs[k], fs[k]->R_CtoW, d);
+    (void)rec.computeDisparity(*fs[k], sim::StereoRig::leftPose(all[4 * k].p, all[4 * k].yaw).R_CtoW, d);
     lat.add(Clock::now() - t0);
     if (i > fs.size()) continue;  // accuracy once per frame
     state.PauseTiming();
@@ -354,8 +371,8 @@ mapping::OccupancyGrid2D observedMap(double fraction, Pose* vehicle) {
   const auto& s = scans();
   const auto n = static_cast<std::size_t>(fraction * static_cast<double>(s.size()));
   mapping::OctomapMapper mapper;
-  for (std::size_t i = 0; i < n; ++i) (void)mapper.insertLidarScan(s[i]);
-  *vehicle = {s[n - 1].p_SinW, s[n - 1].yaw_StoW};
+  for (std::size_t i = 0; i < n; ++i) (void)mapper.insertLidarScan(s[i].scan, s[i].pose.p, s[i].pose.yaw);
+  *vehicle = s[n - 1].pose;
   return mapper.slice(geometry());
 }
 

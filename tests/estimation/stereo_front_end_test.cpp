@@ -9,6 +9,7 @@
 #include <set>
 
 #include "aerobat/estimation/stereo_camera_model.hpp"
+#include "aerobat/sim/camera_rig.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
 #include "aerobat/sim/world.hpp"
 #include "flight_fixture.hpp"
@@ -64,8 +65,9 @@ class FrontEndOnHallway : public ::testing::Test {
       const auto stereo = camera.render(core::secondsToNs(t), s.p_W, s.yaw, &f.truth);
       front_end.process(*stereo, f.features);
       f.stats = front_end.lastStats();
-      f.camera.R_CtoW = stereo->R_CtoW;
-      f.camera.p_CinW = stereo->p_CinW;
+      const sim::CameraPose left = sim::StereoRig::leftPose(s.p_W, s.yaw);  // where it rendered
+      f.camera.R_CtoW = left.R_CtoW;
+      f.camera.p_CinW = left.p_CinW;
       frames_->push_back(std::move(f));
     }
   }

@@ -21,12 +21,12 @@ std::string errorOf(const std::function<void()>& fn) {
 TEST(Cli, RunDefaultsAndFlags) {
   const RunArgs d = parseRunArgs({});
   EXPECT_EQ(d.mission, "config/missions/default.yaml");
-  EXPECT_EQ(d.clock, "realtime");
+  EXPECT_EQ(d.clock, core::ClockKind::kRealtime);
   const RunArgs r = parseRunArgs({"m.yaml", "--clock", "lockstep", "--seed", "7", "--out", "o", "--set",
                                   "sensor=stereo", "--set", "goal.position=[1,2,3]", "--no-dds", "--quiet",
                                   "--inject", "overrun:planning:every=5:ms=150"});
   EXPECT_EQ(r.mission, "m.yaml");
-  EXPECT_EQ(r.clock, "lockstep");
+  EXPECT_EQ(r.clock, core::ClockKind::kLockstep);
   EXPECT_EQ(r.seed.value(), 7u);
   EXPECT_EQ(r.sets.size(), 2u);
   EXPECT_TRUE(r.no_dds && r.quiet);

@@ -1,6 +1,7 @@
-// The control task: the level-flight hold (no policy) — the LQR about trim recovers a perturbed
-// entry and flies the straight, level line of its heading, the surface-servo fallback alone
-// does not hold the line — and the hand-over between policies that arrive before their start.
+// The level-flight hold (control/level_flight_hold.hpp) on the mission's airframe: the LQR
+// about trim recovers a perturbed entry and flies the straight, level line of its heading; the
+// surface-servo fallback alone does not hold the line. And the control task's hand-over
+// between policies that arrive before their start, through its typed ports.
 #include <cmath>
 #include <filesystem>
 
@@ -9,6 +10,8 @@
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/control_task.hpp"
 #include "aerobat/apps/mission.hpp"
+#include "aerobat/control/level_flight_hold.hpp"
+#include "aerobat/planning/linearization.hpp"
 #include "aerobat/core/rotation.hpp"
 #include "aerobat/sim/fixed_wing_dynamics.hpp"
 #include "aerobat/sim/integrator.hpp"
@@ -52,11 +55,26 @@ HoldResult flyHold(const Mission& m, double yaw, const core::StateVector& pertur
   return r;
 }
 
-TEST(ControlHold, LqrRecoversAPerturbedEntryOnEveryHeading) {
+/// The hold for the mission's airframe, linearised at its level trim.
+control::LevelFlightHold holdFor(const Mission& m) {
+  const sim::FixedWingDynamics dynamics(m.airframe);
+  control::StateMatrix A;
+  control::InputMatrix B;
+  core::StateVector f;
+  planning::linearize(dynamics, m.trim.x, m.trim.u, A, B, &f);
+  return control::LevelFlightHold({.x_trim = m.trim.x,
+                                   .u_trim = m.trim.u,
+                                   .trim_ok = m.trim.success,
+                                   .Q_diag = m.nmpc.tvlqr.Q_diag,
+                                   .R_diag = m.nmpc.tvlqr.R_diag,
+                                   .limits = m.input_limits},
+                                  A, B, f);
+}
+
+TEST(LevelFlightHold, LqrRecoversAPerturbedEntryOnEveryHeading) {
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {});
-  auto channels = std::make_unique<Channels>();
-  const ControlTask control(m, *channels);
-  ASSERT_TRUE(control.hasLqrHold());
+  const control::LevelFlightHold hold = holdFor(m);
+  ASSERT_TRUE(hold.hasLqr());
   core::StateVector p = core::StateVector::Zero();
   p[core::sx::kEuler] = 0.15;      // roll
   p[core::sx::kEuler + 2] = 0.1;   // heading off the line
@@ -64,7 +82,7 @@ TEST(ControlHold, LqrRecoversAPerturbedEntryOnEveryHeading) {
   p[core::sx::kVel + 1] = 0.3;     // sideslip
   for (double yaw : {0.0, 1.3, -2.5, 3.1}) {
     const HoldResult r = flyHold(m, yaw, p, 6.0, [&](core::TimeNs t, const core::StateVector& x0, const core::StateVector& x) {
-      return control.levelHoldCommand(t, 0, x0, x);
+      return hold.command(t, 0, x0, x);
     });
     // Gust: 0.2 m low, 0.1 rad heading error (0.6 m lateral drift per second), rolled, slipping.
     EXPECT_LT(r.cross_track_m, 0.3) << "yaw " << yaw;
@@ -75,13 +93,14 @@ TEST(ControlHold, LqrRecoversAPerturbedEntryOnEveryHeading) {
   }
 }
 
-TEST(ControlHold, TheServoFallbackAloneDriftsOffTheLine) {
+TEST(LevelFlightHold, TheServoFallbackAloneDriftsOffTheLine) {
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {});
+  const control::LevelFlightHold hold = holdFor(m);
   core::StateVector p = core::StateVector::Zero();
   p[core::sx::kEuler] = 0.15;
   p[core::sx::kEuler + 2] = 0.1;
   const HoldResult fallback = flyHold(m, 0.0, p, 6.0, [&](core::TimeNs, const core::StateVector&, const core::StateVector& x) {
-    return ControlTask::holdCommand(m.trim, x, m.input_limits);
+    return hold.servoCommand(x);
   });
   // Nothing corrects heading or position: this is why the hold is an LQR.
   EXPECT_GT(fallback.cross_track_m, 1.0);
@@ -111,27 +130,35 @@ TEST(ControlTask, APolicyArrivingBeforeThePreviousOneStartedDoesNotDisplaceIt) {
   // latency rounded up to the previous plan's knots, i.e. after the next plan has arrived.
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {});
   auto ch = std::make_unique<Channels>();
-  ControlTask control(m, *ch);
+  Wiring w;
+  w.task(m.task("control"));
+  ControlTask control(m.task("control"),
+                      {.input_limits = m.input_limits, .hold = std::make_shared<const control::LevelFlightHold>(holdFor(m))},
+                      {.estimate = w.reader(ch->estimate_to_control, "control"),
+                       .policy = w.reader(ch->policy, "control"),
+                       .command = w.writer(ch->command, "control"),
+                       .log = w.writer(ch->command_log, "control"),
+                       .events = w.writer(ch->control_events, "control")});
   EstimateMsg est;
   est.valid = true;
   est.x = m.trim.x;
-  ch->estimate_to_control.write(est);
+  ch->estimate_to_control.box.write(est);
   const auto ms = [](double v) { return static_cast<core::TimeNs>(v * 1e6); };
   auto stepAt = [&](double t_ms) {
     control.step(ms(t_ms));
     control.commit(ms(t_ms));
     CommandMsg c;
-    EXPECT_TRUE(ch->command.tryRead(c));
+    EXPECT_TRUE(ch->command.box.tryRead(c));
     return c;
   };
-  ch->policy.write(constantPolicy(1, ms(0)));
+  ch->policy.box.write(constantPolicy(1, ms(0)));
   EXPECT_EQ(stepAt(0).policy_seq, 1U);
-  ch->policy.write(constantPolicy(2, ms(300)));  // plan 2: arrives at 7 ms, starts at 300 ms
+  ch->policy.box.write(constantPolicy(2, ms(300)));  // plan 2: arrives at 7 ms, starts at 300 ms
   EXPECT_EQ(stepAt(10).policy_seq, 1U);
-  ch->policy.write(constantPolicy(3, ms(500)));  // plan 3: arrives at 207 ms, starts at 500 ms
+  ch->policy.box.write(constantPolicy(3, ms(500)));  // plan 3: arrives at 207 ms, starts at 500 ms
   EXPECT_EQ(stepAt(210).policy_seq, 1U);
   EXPECT_EQ(stepAt(300).policy_seq, 2U);  // plan 2 took over at its start, not displaced by 3
-  ch->policy.write(constantPolicy(4, ms(700)));
+  ch->policy.box.write(constantPolicy(4, ms(700)));
   EXPECT_EQ(stepAt(410).policy_seq, 2U);
   const CommandMsg at3 = stepAt(500);
   EXPECT_EQ(at3.policy_seq, 3U);

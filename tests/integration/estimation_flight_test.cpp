@@ -26,7 +26,7 @@ using test::hallway;
 
 RunArgs lockstep() {
   RunArgs args;
-  args.clock = "lockstep";
+  args.clock = core::ClockKind::kLockstep;
   args.quiet = true;
   return args;
 }
@@ -66,9 +66,9 @@ TEST(EstimationFlight, UkfHallwayReachesTheGoalWithBoundedPositionError) {
   const Mission m = loadMission(hallway(), {"estimator=ukf"}, 1);
   FlightLog log;
   const RunSummary s = flyMission(m, lockstep(), &log);
-  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
   EXPECT_TRUE(s.success);
-  EXPECT_EQ(s.estimator, "ukf");
+  EXPECT_EQ(s.estimator, core::EstimatorKind::kUkf);
   EXPECT_EQ(s.divergences, 0u);
   EXPECT_EQ(s.frames_dropped, 0u);
   // Measured (seed 1): RMSE 0.146 m, final 0.313 m over the 10.8 s flight (README: 20 seeds,
@@ -94,15 +94,15 @@ TEST(EstimationFlight, DefaultMissionFliesTheLapOnStereoAloneInAMapItBuilds) {
   // is largely shared by map and vehicle. Measured (seed 1): reached after 34.4 s, RMSE
   // 0.26 m, final error 0.30 m, 167/171 solves feasible (README: 27/30 seeds).
   const Mission m = loadMission(sourceDir() / "config/missions/default.yaml", {}, 1);
-  ASSERT_EQ(m.estimator, "ukf");
-  ASSERT_EQ(m.sensor, "stereo");
-  ASSERT_EQ(m.map, "observed");
+  ASSERT_EQ(m.estimator, core::EstimatorKind::kUkf);
+  ASSERT_EQ(m.sensor, core::SensorKind::kStereo);
+  ASSERT_EQ(m.map, core::MapMode::kObserved);
   ASSERT_EQ(m.nmpc.geometry.horizon.method, planning::HorizonMethod::kFrontierPrediction);
   FlightLog log;
   const RunSummary s = flyMission(m, lockstep(), &log);
   std::printf("default mission seed 1: %s after %.2f s, RMSE %.3f m, final %.3f m, %lld/%lld feasible\n",
-              s.outcome.c_str(), s.flight_time_s, s.position_rmse_m, s.final_position_error_m, s.feasible, s.solves);
-  EXPECT_EQ(s.outcome, "reached");
+              std::string(core::name(s.outcome)).c_str(), s.flight_time_s, s.position_rmse_m, s.final_position_error_m, s.feasible, s.solves);
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
   EXPECT_GT(s.flight_time_s, 30.0) << "the sustained run of issue 6";
   EXPECT_EQ(s.divergences, 0u);
   EXPECT_EQ(s.frames_dropped, 0u);
@@ -118,7 +118,7 @@ TEST(EstimationFlight, ImuOnlyErrorGrowsFarBeyondUkfOverTheSameFlight) {
   FlightLog ukf_log, imu_log;
   const RunSummary ukf = flyMission(ukf_m, lockstep(), &ukf_log);
   const RunSummary imu = flyMission(imu_m, lockstep(), &imu_log);
-  EXPECT_EQ(imu.estimator, "imu");
+  EXPECT_EQ(imu.estimator, core::EstimatorKind::kImu);
   const ErrorSeries eu = errors(ukf_log), ei = errors(imu_log);
   ASSERT_FALSE(eu.t_s.empty());
   ASSERT_FALSE(ei.t_s.empty());
@@ -175,10 +175,10 @@ TEST(EstimationFlight, UkfRunsOnTheRealtimeExecutorThreads) {
   args.quiet = true;
   FlightLog log;
   const RunSummary s = flyMission(m, args, &log);
-  EXPECT_NE(s.outcome, "aborted");
+  EXPECT_NE(s.outcome, core::Outcome::kAborted);
   const auto est = std::find_if(s.tasks.begin(), s.tasks.end(), [](const auto& t) { return t.name == "estimation"; });
   ASSERT_NE(est, s.tasks.end());
-  std::printf("%s after %.2f s: estimation %lu cycles, %zu estimates published\n", s.outcome.c_str(), s.flight_time_s,
+  std::printf("%s after %.2f s: estimation %lu cycles, %zu estimates published\n", std::string(core::name(s.outcome)).c_str(), s.flight_time_s,
               static_cast<unsigned long>(est->cycles), log.estimates.size());
   // 150 releases in 1.5 s; under TSan a frame cycle takes longer than many periods (overruns).
   EXPECT_GE(est->cycles, 5u);

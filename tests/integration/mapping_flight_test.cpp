@@ -39,8 +39,8 @@ TEST(MappingMission, ReadsObservedMapKeys) {
                                  "planner.prediction_s=0.05", "mapping.frontier_min_cells=7",
                                  "mapping.resolution_m=0.1"},
                                 1);
-  EXPECT_EQ(m.map, "observed");
-  EXPECT_EQ(m.sensor, "stereo");
+  EXPECT_EQ(m.map, core::MapMode::kObserved);
+  EXPECT_EQ(m.sensor, core::SensorKind::kStereo);
   EXPECT_EQ(m.nmpc.geometry.horizon.method, planning::HorizonMethod::kFrontierMidpoint);
   EXPECT_DOUBLE_EQ(m.prediction_s, 0.05);
   EXPECT_EQ(m.mapping.frontier.min_cells, 7);
@@ -87,20 +87,6 @@ TEST(MappingMission, RejectsBadValuesNamingKeyAndAllowedValues) {
   }
 }
 
-TEST(MappingTask, ExtrapolatesTheEstimateToTheSampleTime) {
-  EstimateMsg e;
-  e.header.t_sample_ns = 1'000'000'000;
-  e.x.setZero();
-  e.x[core::sx::kPos] = 1.0;
-  e.x[core::sx::kEuler + 2] = 0.5 * 3.141592653589793;  // heading +y
-  e.x[core::sx::kVel] = 6.0;                            // 6 m/s forward
-  e.x[core::sx::kOmega + 2] = 1.0;                      // 1 rad/s yaw rate, level
-  const EstimatedSensorPose p = extrapolatePose(e, e.header.t_sample_ns + 10'000'000);
-  EXPECT_NEAR(p.p_BinW.x(), 1.0, 1e-9);
-  EXPECT_NEAR(p.p_BinW.y(), 0.06, 1e-9);
-  EXPECT_NEAR(p.yaw, 0.5 * 3.141592653589793 + 0.01, 1e-9);
-}
-
 /// Occupied cells of `log.map` and how many of them lie within `tol_m` of a true wall.
 struct WallAgreement {
   std::size_t occupied = 0;
@@ -126,7 +112,7 @@ WallAgreement wallAgreement(const Mission& m, const FlightLog& log, double tol_m
 /// One quiet lockstep flight of `m`, its log kept.
 RunSummary flyLockstep(const Mission& m, FlightLog& log) {
   RunArgs args;
-  args.clock = "lockstep";
+  args.clock = core::ClockKind::kLockstep;
   args.quiet = true;
   return flyMission(m, args, &log);
 }
@@ -137,7 +123,7 @@ TEST(MappingFlight, LidarFrontierMidpointHallwayReachesTheGoal) {
   const Mission m = loadMission(hallway(), {"map=observed", "sensor=lidar", "planner.horizon=frontier_midpoint"}, 2);
   FlightLog log;
   const RunSummary s = flyLockstep(m, log);
-  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
   EXPECT_TRUE(s.success);
   EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m);
   // The map was built as it flew: published at the mapping rate (≥ 10 Hz), and the tree kept.
@@ -164,7 +150,7 @@ TEST(MappingFlight, LidarFrontierMidpointFindsTheWayRoundAThickWall) {
   ASSERT_TRUE(m.nmpc.frontier_cost_choice);
   FlightLog log;
   const RunSummary s = flyLockstep(m, log);
-  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
   EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m);
 }
 
@@ -180,8 +166,8 @@ TEST(MappingFlight, StereoFrontierMidpointColdStartsRoundTheUTurn) {
   FlightLog log;
   const RunSummary s = flyLockstep(m, log);
   std::printf("u_turn stereo seed 5: %s after %.2f s, %lld/%lld solves feasible, min clearance %.2f m\n",
-              s.outcome.c_str(), s.flight_time_s, s.feasible, s.solves, s.min_clearance_m);
-  EXPECT_EQ(s.outcome, "reached");
+              std::string(core::name(s.outcome)).c_str(), s.flight_time_s, s.feasible, s.solves, s.min_clearance_m);
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
   EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m + 0.2);
   EXPECT_GE(s.feasible * 10, s.solves * 9) << "at least 90 % of the solves feasible";
 }
@@ -192,7 +178,7 @@ TEST(MappingFlight, StereoObservedMapHasOccupiedCellsAtTheTrueWalls) {
       hallway(), {"map=observed", "sensor=stereo", "planner.horizon=frontier_midpoint", "time_limit_s=5"}, 1);
   FlightLog log;
   const RunSummary s = flyLockstep(m, log);
-  EXPECT_NE(s.outcome, "collided");
+  EXPECT_NE(s.outcome, core::Outcome::kCollided);
   EXPECT_GE(s.map_updates, static_cast<long long>(10.0 * s.flight_time_s));
   ASSERT_TRUE(log.map);
   ASSERT_TRUE(log.observed_tree);

@@ -31,7 +31,7 @@ std::string loadError(const std::vector<std::string>& sets) {
 TEST(MissionEstimation, UkfAndItsOptionsLoad) {
   const Mission m = loadMission(hallway(), {"estimator=ukf", "estimation.window=8", "estimation.max_features=90",
                                             "estimation.feature_noise_px=0.7", "estimation.use_ransac=false"});
-  EXPECT_EQ(m.estimator, "ukf");
+  EXPECT_EQ(m.estimator, core::EstimatorKind::kUkf);
   EXPECT_EQ(m.estimation.window, 8);
   EXPECT_EQ(m.estimation.front_end.max_features, 90);
   EXPECT_DOUBLE_EQ(m.estimation.updater.feature_noise_px, 0.7);

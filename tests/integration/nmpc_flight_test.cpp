@@ -17,11 +17,11 @@ using test::sourceDir;
 TEST(NmpcFlight, KnownMapHallwayReachesTheGoal) {
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {}, 1);
   RunArgs args;
-  args.clock = "lockstep";
+  args.clock = core::ClockKind::kLockstep;
   args.quiet = true;
   FlightLog log;
   const RunSummary s = flyMission(m, args, &log);
-  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
   EXPECT_TRUE(s.success);
   EXPECT_LE(s.goal_distance_m, m.goal.tolerance_m);
   EXPECT_GT(s.min_clearance_m, m.airframe.collision_radius_m);
@@ -45,7 +45,7 @@ TEST(NmpcFlight, KnownMapHallwayReachesTheGoalInRealTime) {
   args.quiet = true;
   FlightLog log;
   const RunSummary s = flyMission(m, args, &log);
-  EXPECT_EQ(s.outcome, "reached");
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
   EXPECT_GE(s.solves, static_cast<long long>(4.0 * s.flight_time_s));
   EXPECT_GE(s.feasible, s.solves * 8 / 10);
   int no_policy = 0;

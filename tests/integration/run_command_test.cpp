@@ -57,7 +57,7 @@ TEST(RunCommand, LockstepFlightWritesEveryOutput) {
 TEST(RunCommand, LockstepIsBitIdenticalForOneSeed) {
   const Mission m = loadMission(hallway(), {"time_limit_s=2"}, 11);
   RunArgs args;
-  args.clock = "lockstep";
+  args.clock = core::ClockKind::kLockstep;
   args.quiet = true;
   FlightLog a, b;
   (void)flyMission(m, args, &a);

@@ -37,10 +37,8 @@ int wrongCells(const OccupancyGrid2D& g, const sim::World& w) {
   return wrong;
 }
 
-core::LidarScan handScan(const V3& p, double yaw, std::vector<float> ranges, double range_max) {
+core::LidarScan handScan(std::vector<float> ranges, double range_max) {
   core::LidarScan s;
-  s.p_SinW = p;
-  s.yaw_StoW = yaw;
   s.angle_min = 0.0;
   s.angle_increment = 0.0;
   s.range_max = range_max;
@@ -56,7 +54,7 @@ TEST(OctomapMapper, LidarBeamsCarveFreeSpaceAndMarkTheWallsTheyHit) {
   const V3 p_S(-0.5, 0.5, 1.5);
   const core::LidarScan scan = lidar.scan(0, p_S, 0.0);
   OctomapMapper mapper;
-  const InsertStats st = mapper.insertLidarScan(scan);
+  const InsertStats st = mapper.insertLidarScan(scan, p_S, 0.0);
   EXPECT_EQ(st.rays, 100);
   EXPECT_EQ(st.hits, 100);  // the box is closed and 5.4 m across: every beam hits
   const OccupancyGrid2D& g = mapper.slice(geometryOf(world));
@@ -89,11 +87,11 @@ TEST(OctomapMapper, MaxRangeBeamsCarveFreeSpaceOnly) {
   // Three beams at range_max along +x, +y and NaN (no return) along -x.
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const core::LidarScan s = [&] {
-    core::LidarScan scan = handScan(p, 0.0, {2.0F, 2.0F, nan}, 2.0);
+    core::LidarScan scan = handScan({2.0F, 2.0F, nan}, 2.0);
     scan.angle_increment = std::numbers::pi / 2.0;  // beams at 0, 90, 180 degrees
     return scan;
   }();
-  const InsertStats st = mapper.insertLidarScan(s);
+  const InsertStats st = mapper.insertLidarScan(s, p, 0.0);
   EXPECT_EQ(st.hits, 0);
   EXPECT_EQ(st.occupied_updates, 0);
   EXPECT_GT(st.free_updates, 50);
@@ -109,7 +107,7 @@ TEST(OctomapMapper, MaxRangeBeamsCarveFreeSpaceOnly) {
 
   // The same beam shorter than range_max ends on an obstacle.
   OctomapMapper hit;
-  (void)hit.insertLidarScan(handScan(p, 0.0, {1.5F}, 2.0));
+  (void)hit.insertLidarScan(handScan({1.5F}, 2.0), p, 0.0);
   const OccupancyGrid2D& h = hit.slice(geo);
   EXPECT_EQ(h.count(CellState::kOccupied), 1U);
   EXPECT_EQ(h.at(h.worldToCell({1.55, 0.05})), CellState::kOccupied);
@@ -162,9 +160,10 @@ TEST(OctomapMapper, IncrementalSliceEqualsAFullRebuild) {
   std::size_t max_updated = 0;
   for (int i = 0; i < 60; ++i) {
     const V3 p(8.0 + 0.25 * i, 9.6 + 0.3 * std::sin(0.2 * i), 1.5);
-    const core::LidarScan s = lidar.scan(0, p, 0.3 * std::sin(0.1 * i));
-    (void)incremental.insertLidarScan(s);
-    (void)batch.insertLidarScan(s);
+    const double yaw = 0.3 * std::sin(0.1 * i);
+    const core::LidarScan s = lidar.scan(0, p, yaw);
+    (void)incremental.insertLidarScan(s, p, yaw);
+    (void)batch.insertLidarScan(s, p, yaw);
     if (i % 3 == 0) {
       (void)incremental.slice(geo);
       max_updated = std::max(max_updated, incremental.lastSliceCellsUpdated());
@@ -188,8 +187,8 @@ TEST(OctomapMapper, FlatteningPutsScansFromAnyHeightOnTheMapPlane) {
   const sim::World world = box.world();
   sim::LidarModel lidar(world, sim::LidarOptions{}, 1);
   OctomapMapper flat;  // default: flatten to z = 1.5
-  (void)flat.insertLidarScan(lidar.scan(0, V3(-0.5, 0.5, 1.1), 0.0));
-  (void)flat.insertLidarScan(lidar.scan(0, V3(-0.5, 0.5, 1.9), 0.0));
+  (void)flat.insertLidarScan(lidar.scan(0, V3(-0.5, 0.5, 1.1), 0.0), V3(-0.5, 0.5, 1.1), 0.0);
+  (void)flat.insertLidarScan(lidar.scan(0, V3(-0.5, 0.5, 1.9), 0.0), V3(-0.5, 0.5, 1.9), 0.0);
   EXPECT_TRUE(*flat.occupiedAt({4.95, 0.55, 1.5}));
   EXPECT_FALSE(flat.occupiedAt({4.95, 0.55, 1.1}).has_value());
   EXPECT_EQ(flat.slice(geometryOf(world)).at(59, 25), CellState::kOccupied);
@@ -197,7 +196,7 @@ TEST(OctomapMapper, FlatteningPutsScansFromAnyHeightOnTheMapPlane) {
   OctomapMapperOptions o;
   o.flatten = false;
   OctomapMapper map3d(o);
-  (void)map3d.insertLidarScan(lidar.scan(0, V3(-0.5, 0.5, 1.0), 0.0));
+  (void)map3d.insertLidarScan(lidar.scan(0, V3(-0.5, 0.5, 1.0), 0.0), V3(-0.5, 0.5, 1.0), 0.0);
   EXPECT_TRUE(*map3d.occupiedAt({4.95, 0.55, 1.05}));
   // The slice band at 1.5 +- 0.2 m holds nothing of a scan at 1.0 m; one at 1.0 m does.
   EXPECT_EQ(map3d.slice(geometryOf(world)).count(CellState::kUnknown), static_cast<std::size_t>(60 * 40));
@@ -209,7 +208,7 @@ TEST(OctomapMapper, WritesABinaryTreeOctovisCanRead) {
   const sim::World world = box.world();
   sim::LidarModel lidar(world, sim::LidarOptions{}, 1);
   OctomapMapper mapper;
-  (void)mapper.insertLidarScan(lidar.scan(0, V3(-0.5, 0.5, 1.5), 0.0));
+  (void)mapper.insertLidarScan(lidar.scan(0, V3(-0.5, 0.5, 1.5), 0.0), V3(-0.5, 0.5, 1.5), 0.0);
   const sim::testing::TempDir dir;
   const auto path = dir.path() / "map.bt";
   ASSERT_TRUE(mapper.writeBinary(path));

@@ -9,6 +9,7 @@
 
 #include "../sim/test_worlds.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
+#include "aerobat/sim/camera_rig.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
 
 namespace aerobat::mapping {
@@ -21,6 +22,9 @@ struct Pose {
 
 /// Hallway poses: the start, short of the first corner looking into it, facing walls
 /// obliquely, slightly low and high, and flying back.
+/// The rendered frame's left camera pose (frames carry none: the caller knows where it rendered).
+sim::CameraPose leftCam(const Eigen::Vector3d& p, double yaw) { return sim::StereoRig::leftPose(p, yaw); }
+
 std::vector<Pose> hallwayPoses() {
   return {{{8.0, 9.6, 1.5}, 0.0},   {{27.0, 9.6, 1.5}, 0.5},  {{31.6, 20.0, 1.4}, 2.3},
           {{20.0, 10.2, 1.6}, -0.2}, {{45.0, 28.4, 1.5}, 3.14159}, {{29.0, 9.6, 1.5}, 0.9}};
@@ -93,7 +97,7 @@ DisparityCheck disparityAccuracy(StereoMatcher matcher, int block_size) {
     sim::StereoTruth truth;
     const auto frame = cam.render(0, pose.p, pose.yaw, &truth);
     DisparityImage d;
-    EXPECT_TRUE(rec.computeDisparity(*frame, frame->R_CtoW, d));
+    EXPECT_TRUE(rec.computeDisparity(*frame, leftCam(pose.p, pose.yaw).R_CtoW, d));
     for (int r = d.row_first; r < d.row_last; ++r) {
       for (int c = o.num_disparities; c < d.width; ++c) {  // the left columns have no match
         const float td = truth.disparity.at(r, c);
@@ -132,9 +136,10 @@ TEST(StereoReconstruction, FrameOfAWallGivesOccupiedCellsOnTheWall) {
   const sim::World world = room(100, 60);  // 10 m × 6 m; east wall cells ix 99 (x in [9.9, 10))
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {7.0, 3.0, 1.5}, 0.0);
+  const sim::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
   StereoReconstruction rec;
   StereoCloud cloud;
-  ASSERT_TRUE(rec.process(*frame, cloud));
+  ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, cloud));
   EXPECT_GT(cloud.stats.valid_disparities, cloud.stats.in_slice);
   EXPECT_GT(cloud.stats.in_slice, cloud.stats.hits);
   EXPECT_LT(cloud.stats.matched_rows, frame->left.height);  // only the rows that can see the slice
@@ -164,8 +169,9 @@ TEST(StereoReconstruction, HallwayFramesMapTheWallsAndLittleElse) {
   MapCheck total;
   for (const Pose& pose : hallwayPoses()) {
     const auto frame = cam.render(0, pose.p, pose.yaw);
+    const sim::CameraPose c = leftCam(pose.p, pose.yaw);
     StereoCloud cloud;
-    ASSERT_TRUE(rec.process(*frame, cloud));
+    ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, cloud));
     OctomapMapper mapper;
     (void)mapper.insertStereoCloud(cloud);
     const MapCheck m = check(mapper.slice(geometryOf(world)), world);
@@ -183,12 +189,13 @@ TEST(StereoReconstruction, UsesThePoseItIsGiven) {
   const sim::World world = room(100, 60);
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {7.0, 3.0, 1.5}, 0.0);
+  const sim::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
   StereoReconstruction rec;
   StereoCloud truth_pose;
   StereoCloud shifted;
-  ASSERT_TRUE(rec.process(*frame, truth_pose));
+  ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, truth_pose));
   const Eigen::Vector3d offset(0.0, 0.5, 0.2);  // e.g. an estimate 0.5 m off to the left, 0.2 m high
-  ASSERT_TRUE(rec.process(*frame, frame->R_CtoW, frame->p_CinW + offset, shifted));
+  ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW + offset, shifted));
   EXPECT_LT((shifted.origin_W - truth_pose.origin_W - offset).norm(), 1e-12);
   ASSERT_FALSE(truth_pose.hits_W.empty());
   ASSERT_FALSE(shifted.hits_W.empty());
@@ -206,9 +213,10 @@ TEST(StereoReconstruction, FarWallsOnlyCarveFreeSpace) {
   const sim::World world = room(300, 40);  // 30 m × 4 m corridor
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {2.0, 2.0, 1.5}, 0.0);
+  const sim::CameraPose c = leftCam({2.0, 2.0, 1.5}, 0.0);
   StereoReconstruction rec;  // max depth 5 m
   StereoCloud cloud;
-  ASSERT_TRUE(rec.process(*frame, cloud));
+  ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, cloud));
   EXPECT_GT(cloud.stats.free_rays, 0);
   OctomapMapper mapper;
   (void)mapper.insertStereoCloud(cloud);
@@ -228,11 +236,12 @@ TEST(StereoReconstruction, RawCloudKeepsEveryValidDisparity) {
   const sim::World world = room(100, 60);
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {7.0, 3.0, 1.5}, 0.0);
+  const sim::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
   StereoReconstruction rec;
   StereoCloud cloud;
-  ASSERT_TRUE(rec.process(*frame, cloud));
+  ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, cloud));
   std::vector<Eigen::Vector3f> raw;
-  ASSERT_TRUE(rec.rawCloud(*frame, frame->R_CtoW, frame->p_CinW, raw));
+  ASSERT_TRUE(rec.rawCloud(*frame, c.R_CtoW, c.p_CinW, raw));
   EXPECT_EQ(static_cast<int>(raw.size()), cloud.stats.valid_disparities);
   EXPECT_GT(raw.size(), 50 * cloud.hits_W.size());
 }
@@ -241,15 +250,16 @@ TEST(StereoReconstruction, RowBandFollowsTheCameraPitch) {
   const sim::World world = room(100, 60);
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {7.0, 3.0, 1.5}, 0.0);
+  const sim::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
   StereoReconstruction rec;
   DisparityImage level;
-  ASSERT_TRUE(rec.computeDisparity(*frame, frame->R_CtoW, level));
+  ASSERT_TRUE(rec.computeDisparity(*frame, c.R_CtoW, level));
   // Level camera: the band is centred on the horizon row cy.
   EXPECT_NEAR(0.5 * (level.row_first + level.row_last - 1), frame->cy, 1.0);
   // Pitched up by 0.2 rad (an estimate with some pitch): the horizon moves down the image by
   // fy tan(0.2) rows, and so does the band.
   const double pitch = 0.2;
-  const Eigen::Matrix3d R_up = frame->R_CtoW * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d R_up = c.R_CtoW * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()).toRotationMatrix();
   DisparityImage up;
   ASSERT_TRUE(rec.computeDisparity(*frame, R_up, up));
   const double shift = 0.5 * (up.row_first + up.row_last) - 0.5 * (level.row_first + level.row_last);
@@ -262,7 +272,7 @@ TEST(StereoReconstruction, RejectsUnusableFramesAndBadOptions) {
   StereoReconstruction rec;
   core::StereoFrame empty;
   StereoCloud cloud;
-  EXPECT_FALSE(rec.process(empty, cloud));
+  EXPECT_FALSE(rec.process(empty, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), cloud));
   EXPECT_TRUE(cloud.hits_W.empty());
   StereoReconstructionOptions o;
   o.num_disparities = 40;

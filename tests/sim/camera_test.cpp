@@ -95,12 +95,13 @@ TEST_F(CameraTest, IntrinsicsAndHeader) {
   EXPECT_EQ(f.cy, 119.5);
   EXPECT_EQ(f.baseline_m, 0.12);
   EXPECT_EQ(f.header.t_sample_ns, 123);
-  EXPECT_EQ(f.p_CinW, Eigen::Vector3d(8.0, 9.6, 1.5));
-  // Camera z looks along the yaw, x to the right (-y_B), y down.
-  EXPECT_NEAR((f.R_CtoW.col(2) - Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0)).norm(), 0, 1e-15);
-  EXPECT_NEAR((f.R_CtoW.col(0) - Eigen::Vector3d(std::sin(0.3), -std::cos(0.3), 0)).norm(), 0, 1e-15);
-  EXPECT_NEAR((f.R_CtoW.col(1) - Eigen::Vector3d(0, 0, -1)).norm(), 0, 1e-15);
-  EXPECT_NEAR(f.R_CtoW.determinant(), 1.0, 1e-12);
+  // The gimballed left camera: at the vehicle, z along the yaw, x to the right (-y_B), y down.
+  const CameraPose left = StereoRig::leftPose({8.0, 9.6, 1.5}, 0.3);
+  EXPECT_EQ(left.p_CinW, Eigen::Vector3d(8.0, 9.6, 1.5));
+  EXPECT_NEAR((left.R_CtoW.col(2) - Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((left.R_CtoW.col(0) - Eigen::Vector3d(std::sin(0.3), -std::cos(0.3), 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((left.R_CtoW.col(1) - Eigen::Vector3d(0, 0, -1)).norm(), 0, 1e-15);
+  EXPECT_NEAR(left.R_CtoW.determinant(), 1.0, 1e-12);
   const std::uint64_t seq0 = f.header.seq;
   cam.render(456, {8.0, 9.6, 1.5}, 0.3, f);
   EXPECT_EQ(f.header.seq, seq0 + 1);

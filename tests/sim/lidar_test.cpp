@@ -37,8 +37,6 @@ TEST(LidarModel, RangesEqualAnalyticDistancesInTheBoxWorld) {
     EXPECT_DOUBLE_EQ(scan.angle_min, -std::numbers::pi / 6.0);
     EXPECT_NEAR(scan.angle_min + 99 * scan.angle_increment, std::numbers::pi / 6.0, 1e-15);
     EXPECT_EQ(scan.range_max, 10.0);
-    EXPECT_EQ(scan.p_SinW, p);
-    EXPECT_EQ(scan.yaw_StoW, yaw);
     EXPECT_EQ(scan.header.t_sample_ns, 1000);
     for (int k = 0; k < 100; ++k) {
       const double a = yaw + scan.angle_min + k * scan.angle_increment;

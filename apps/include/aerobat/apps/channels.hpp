@@ -1,58 +1,62 @@
 #pragma once
 /// \file channels.hpp
-/// Every channel between the stack's tasks, created once by the run command before any thread
-/// starts (DESIGN.md §4): SpscQueues for streams that must not drop silently (a full queue is
-/// counted), Mailboxes for latest values. Each channel has exactly one producer task and one
-/// consumer task, named next to it.
+/// Every channel between the stack's tasks, created once by the wiring table (stack.cpp)
+/// before any thread starts (DESIGN.md §4): SpscQueues for streams that must not drop
+/// silently (a full queue is counted), Mailboxes for latest values. Tasks never see this
+/// struct: the table hands each one the writer or reader endpoint of exactly the channels it
+/// uses, and records who produces and who consumes each (wiring.hpp, `--print-wiring`).
 
 #include <memory>
 
 #include "aerobat/apps/messages.hpp"
+#include "aerobat/apps/wiring.hpp"
 #include "aerobat/control/tvlqr_policy.hpp"
 #include "aerobat/core/event.hpp"
 #include "aerobat/core/sensor_data.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
-#include "aerobat/middleware/mailbox.hpp"
-#include "aerobat/middleware/spsc_queue.hpp"
 
 namespace aerobat::apps {
 
-using EventQueue = middleware::SpscQueue<core::Event, 256>;
 using FramePtr = std::shared_ptr<const core::StereoFrame>;
 using PolicyPtr = std::shared_ptr<const control::TvlqrPolicy>;
 using MapPtr = std::shared_ptr<const mapping::MapSnapshot>;
 using PlanPtr = std::shared_ptr<const PlanRecord>;
 
-struct Channels {
-  // sim -> estimation
-  middleware::SpscQueue<core::ImuSample, 512> imu;
-  middleware::Mailbox<TruthSample> truth_to_estimation;  ///< truth pass-through, servo feedback
-  middleware::SpscQueue<FramePtr, 8> frames_to_estimation;
-  // sim -> mapping
-  middleware::SpscQueue<core::LidarScan, 64> lidar;
-  middleware::SpscQueue<FramePtr, 8> frames_to_mapping;
-  // estimation -> control, planning, mapping
-  middleware::Mailbox<EstimateMsg> estimate_to_control;
-  middleware::Mailbox<EstimateMsg> estimate_to_planning;
-  middleware::Mailbox<EstimateMsg> estimate_to_mapping;
-  // mapping -> planning
-  middleware::Mailbox<MapPtr> map_to_planning;
-  // planning -> control
-  middleware::Mailbox<PolicyPtr> policy;
-  // control -> sim
-  middleware::Mailbox<CommandMsg> command;
+inline constexpr std::size_t kEventQueueSize = 256;
+using EventChannel = QueueChannel<core::Event, kEventQueueSize>;
+using EventWriter = middleware::QueueWriter<core::Event, kEventQueueSize>;
+using EventReader = middleware::QueueReader<core::Event, kEventQueueSize>;
 
-  // Logs to telemetry (one producer each, consumer: telemetry).
-  middleware::SpscQueue<TruthSample, 4096> truth_log;        ///< sim
-  middleware::SpscQueue<EstimateMsg, 4096> estimate_log;     ///< estimation
-  middleware::SpscQueue<CommandMsg, 4096> command_log;       ///< control
-  middleware::SpscQueue<PlanPtr, 256> plan_log;              ///< planning
-  middleware::Mailbox<MapPtr> map_to_telemetry;              ///< mapping
-  EventQueue sim_events, estimation_events, mapping_events, planning_events, control_events;
+struct Channels {
+  // Sensor streams and truth from the sim.
+  QueueChannel<core::ImuSample, 512> imu{{"imu", "ImuSample"}};
+  MailboxChannel<TruthSample> truth_to_estimation{{"truth_to_estimation", "TruthSample"}};
+  QueueChannel<FramePtr, 8> frames_to_estimation{{"frames_to_estimation", "StereoFrame"}};
+  QueueChannel<core::LidarScan, 64> lidar{{"lidar", "LidarScan"}};
+  QueueChannel<FramePtr, 8> frames_to_mapping{{"frames_to_mapping", "StereoFrame"}};
+  // The estimate, one mailbox per reader.
+  MailboxChannel<EstimateMsg> estimate_to_control{{"estimate_to_control", "EstimateMsg"}};
+  MailboxChannel<EstimateMsg> estimate_to_planning{{"estimate_to_planning", "EstimateMsg"}};
+  MailboxChannel<EstimateMsg> estimate_to_mapping{{"estimate_to_mapping", "EstimateMsg"}};
+  // Map, plan and command.
+  MailboxChannel<MapPtr> map_to_planning{{"map_to_planning", "MapSnapshot"}};
+  MailboxChannel<PolicyPtr> policy{{"policy", "TvlqrPolicy"}};
+  MailboxChannel<CommandMsg> command{{"command", "CommandMsg"}};
+
+  // Logs and events for telemetry.
+  QueueChannel<TruthSample, 4096> truth_log{{"truth_log", "TruthSample"}};
+  QueueChannel<EstimateMsg, 4096> estimate_log{{"estimate_log", "EstimateMsg"}};
+  QueueChannel<CommandMsg, 4096> command_log{{"command_log", "CommandMsg"}};
+  QueueChannel<PlanPtr, 256> plan_log{{"plan_log", "PlanRecord"}};
+  MailboxChannel<MapPtr> map_to_telemetry{{"map_to_telemetry", "MapSnapshot"}};
+  EventChannel sim_events{{"sim_events", "Event"}};
+  EventChannel estimation_events{{"estimation_events", "Event"}};
+  EventChannel planning_events{{"planning_events", "Event"}};
+  EventChannel control_events{{"control_events", "Event"}};
 };
 
 /// Push an event; a full queue is counted by the queue itself (rejectedPushes()).
-inline void emitEvent(EventQueue& q, core::EventKind kind, core::TimeNs t_ns, std::string_view task,
+inline void emitEvent(EventWriter& q, core::EventKind kind, core::TimeNs t_ns, std::string_view task,
                       std::string_view detail, double value = 0.0, std::uint64_t cycle = 0) noexcept {
   core::Event e;
   e.kind = kind;

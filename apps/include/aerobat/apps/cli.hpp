@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "aerobat/core/modes.hpp"
 #include "aerobat/core/time.hpp"
 
 namespace aerobat::apps {
@@ -20,13 +21,15 @@ struct OverrunInjection {
 
 struct RunArgs {
   std::string mission = "config/missions/default.yaml";
-  std::string clock = "realtime";  ///< realtime | lockstep
+  core::ClockKind clock = core::ClockKind::kRealtime;
   std::optional<unsigned long> seed;
   std::string out_dir;             ///< empty: no output files
   std::vector<std::string> sets;   ///< key=value overrides, in order
   std::vector<OverrunInjection> injections;
   bool no_dds = false;
   bool quiet = false;
+  /// --print-wiring[=text|mermaid]: print the stack's wiring and exit without flying.
+  enum class PrintWiring : std::uint8_t { kNone, kText, kMermaid } print_wiring = PrintWiring::kNone;
 };
 
 struct CampaignArgs {

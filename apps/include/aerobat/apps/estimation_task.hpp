@@ -18,15 +18,28 @@
 #include <memory>
 
 #include "aerobat/apps/channels.hpp"
-#include "aerobat/apps/mission.hpp"
+#include "aerobat/core/modes.hpp"
 #include "aerobat/estimation/estimator.hpp"
+#include "aerobat/estimation/estimator_options.hpp"
 #include "aerobat/middleware/task.hpp"
 
 namespace aerobat::apps {
 
 class EstimationTask final : public middleware::Task {
  public:
-  EstimationTask(const Mission& mission, Channels& channels);
+  struct Options {
+    core::EstimatorKind estimator = core::EstimatorKind::kTruth;
+    estimation::EstimatorOptions ukf;  ///< used by kUkf
+  };
+  struct Ports {
+    middleware::MailboxReader<TruthSample> truth;  ///< initial state, servo feedback, pass-through
+    middleware::QueueReader<core::ImuSample, 512> imu;
+    middleware::QueueReader<FramePtr, 8> frames;  ///< connected for S-UKF-LG
+    middleware::MailboxWriter<EstimateMsg> to_control, to_planning, to_mapping;
+    middleware::QueueWriter<EstimateMsg, 4096> log;
+    EventWriter events;
+  };
+  EstimationTask(const middleware::TaskConfig& config, const Options& options, Ports ports);
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
 
@@ -39,8 +52,7 @@ class EstimationTask final : public middleware::Task {
   /// kDiverged -> event and reset from the last healthy estimate.
   void handleDivergence(core::TimeNs t_release_ns);
 
-  const Mission& mission_;
-  Channels& ch_;
+  Ports ports_;
   std::unique_ptr<estimation::Estimator> estimator_;  ///< null for truth
   bool initialised_ = false;
   EstimateMsg pending_;

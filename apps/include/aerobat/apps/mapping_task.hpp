@@ -12,9 +12,9 @@
 ///   inserted, i.e. at the task rate (20 Hz by default, ≥ 10 Hz required).
 ///
 /// Pose in use: the sensor pose comes from the estimate mailbox (`estimate_to_mapping`; equal
-/// to the truth under `estimator: truth`), never from the sim's truth stamped in the scan or
-/// frame. The newest estimate is extrapolated to each measurement's sample time with constant
-/// body velocity and yaw rate (the two differ by one or a few sim steps, ≤ 50 ms), and the
+/// to the truth under `estimator: truth`) — scans and frames carry no pose. The newest
+/// estimate is extrapolated to each measurement's sample time with constant body velocity
+/// and yaw rate (core::extrapolatePose; the two differ by one or a few sim steps), and the
 /// sensor pose follows from it: the LIDAR sits at the c.o.m. with the vehicle's heading, the
 /// gimballed stereo rig's left camera at StereoRig::leftPose.
 ///
@@ -29,30 +29,34 @@
 #include <vector>
 
 #include "aerobat/apps/channels.hpp"
-#include "aerobat/apps/mission.hpp"
+#include "aerobat/core/modes.hpp"
+#include "aerobat/mapping/mapping_options.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
 #include "aerobat/mapping/stereo_reconstruction.hpp"
 #include "aerobat/middleware/task.hpp"
 
 namespace aerobat::apps {
 
-/// The true world as a fully known occupancy grid with its distance field.
-[[nodiscard]] MapPtr knownMapSnapshot(const sim::World& world);
-
-/// Sensor pose from an estimate extrapolated to `t_sample_ns` (constant v_B and yaw rate).
-struct EstimatedSensorPose {
-  Eigen::Vector3d p_BinW = Eigen::Vector3d::Zero();
-  double yaw = 0.0;  ///< rad
-};
-[[nodiscard]] EstimatedSensorPose extrapolatePose(const EstimateMsg& estimate, core::TimeNs t_sample_ns);
-
 class MappingTask final : public middleware::Task {
  public:
-  MappingTask(const Mission& mission, Channels& channels);
+  struct Options {
+    core::MapMode map = core::MapMode::kKnown;
+    core::SensorKind sensor = core::SensorKind::kLidar;
+    MapPtr known_map;                 ///< map: known — the snapshot to publish once
+    mapping::MappingOptions mapping;  ///< map: observed
+    mapping::SliceGeometry slice;     ///< map: observed — the grid the tree is sliced into
+    std::size_t max_updates = 0;      ///< update times kept for the summary
+  };
+  struct Ports {
+    middleware::MailboxReader<EstimateMsg> estimate;
+    middleware::QueueReader<core::LidarScan, 64> lidar;  ///< connected for an observed LIDAR map
+    middleware::QueueReader<FramePtr, 8> frames;          ///< connected for an observed stereo map
+    middleware::MailboxWriter<MapPtr> to_planning;
+    middleware::MailboxWriter<MapPtr> to_telemetry;
+  };
+  MappingTask(const middleware::TaskConfig& config, Options options, Ports ports);
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
-  /// The latest map (any thread after run()).
-  [[nodiscard]] const MapPtr& latest() const noexcept { return snapshot_; }
   /// The observed OcTree (null for a known map); after run() only, for map.bt.
   [[nodiscard]] std::shared_ptr<const mapping::OctomapMapper> observedTree() const noexcept { return mapper_; }
   /// Wall time of each map update (insertions, slice, distance field), ms; after run() only.
@@ -61,19 +65,15 @@ class MappingTask final : public middleware::Task {
   [[nodiscard]] std::uint64_t measurementsWithoutPose() const noexcept { return without_pose_; }
 
  private:
-  void stepObserved(core::TimeNs t_release_ns);
+  void stepObserved();
 
-  const Mission& mission_;
-  Channels& ch_;
+  Options o_;
+  Ports ports_;
   MapPtr snapshot_;
   bool published_once_ = false;
-  bool observed_ = false;
-  bool stereo_ = false;
   std::shared_ptr<mapping::OctomapMapper> mapper_;
   std::unique_ptr<mapping::StereoReconstruction> stereo_recon_;
   mapping::StereoCloud cloud_;
-  core::LidarScan scan_;
-  mapping::SliceGeometry geometry_;
   MapPtr pending_;
   std::uint64_t seq_ = 0;
   std::uint64_t without_pose_ = 0;

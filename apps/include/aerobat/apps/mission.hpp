@@ -14,7 +14,9 @@
 
 #include <Eigen/Core>
 
+#include "aerobat/apps/task_defaults.hpp"
 #include "aerobat/control/tvlqr_policy.hpp"
+#include "aerobat/core/modes.hpp"
 #include "aerobat/mapping/mapping_options.hpp"
 #include "aerobat/estimation/estimator_options.hpp"
 #include "aerobat/middleware/task_config.hpp"
@@ -25,10 +27,6 @@
 #include "aerobat/sim/world.hpp"
 
 namespace aerobat::apps {
-
-/// Names of the stack's tasks (DESIGN.md §4), in the executor's tie order.
-inline const std::vector<std::string> kTaskNames = {"sim",      "estimation", "mapping", "planning",
-                                                    "control",  "monitor",    "telemetry"};
 
 struct StartOptions {
   Eigen::Vector3d position_W = Eigen::Vector3d(0, 0, 1.5);
@@ -65,9 +63,9 @@ struct Mission {
   GoalOptions goal;
   PerturbationOptions perturbation;
   double time_limit_s = 60.0;
-  std::string sensor = "lidar";     ///< lidar | stereo
-  std::string map = "known";        ///< known | observed
-  std::string estimator = "truth";  ///< truth | imu | ukf
+  core::SensorKind sensor = core::SensorKind::kLidar;
+  core::MapMode map = core::MapMode::kKnown;
+  core::EstimatorKind estimator = core::EstimatorKind::kTruth;
   int sim_substeps = 4;             ///< RK4 sub-steps per sim step
 
   sim::ImuOptions imu;
@@ -78,13 +76,14 @@ struct Mission {
   /// mapping: block (OctoMap, stereo reconstruction, frontier search; used with map: observed).
   mapping::MappingOptions mapping;
   /// planner.prediction_s: perfect map prediction horizon (thesis §6.4.2), s; 0 = none.
-  /// Default 0, except 0.1 s for horizon frontier_prediction (it plans on a predicted map).
+  /// Default planning::defaultPredictionS(horizon method).
   double prediction_s = 0.0;
   /// estimation: block (S-UKF-LG and its front end); read and validated for every estimator,
   /// used by `ukf`.
   estimation::EstimatorOptions estimation;
   /// planner.estimation_margin_m: added to the RRT and transcription clearance radii because
-  /// the plan is made around the estimate, not the true position (default 0; README).
+  /// the plan is made around the estimate, not the true position (default 0, off:
+  /// docs/results.md, estimation margin).
   double estimation_margin_m = 0.0;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
@@ -99,10 +98,6 @@ struct Mission {
   /// Multi-line description printed once at start.
   [[nodiscard]] std::string describe() const;
 };
-
-/// Default timing of each task on a 2-core machine (documented in the README). `estimator`
-/// selects the estimation task's default deadline (S-UKF-LG needs more than the baselines).
-[[nodiscard]] middleware::TaskConfig defaultTaskConfig(const std::string& name, const std::string& estimator = "truth");
 
 /// Load `path`, apply `sets` (`key.sub=value`, in order), validate, and resolve the world,
 /// airframe and trim. `seed_override` replaces the mission's seed when given.

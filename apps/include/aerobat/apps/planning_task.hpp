@@ -26,7 +26,6 @@
 #include <memory>
 
 #include "aerobat/apps/channels.hpp"
-#include "aerobat/apps/mission.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_predictor.hpp"
 #include "aerobat/middleware/task.hpp"
@@ -36,27 +35,48 @@ namespace aerobat::apps {
 
 class PlanningTask final : public middleware::Task {
  public:
-  PlanningTask(const Mission& mission, Channels& channels);
+  struct Options {
+    sim::AirframeParams airframe;
+    planning::NmpcOptions nmpc;
+    unsigned long seed = 1;
+    Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+    double prediction_s = 0.0;  ///< perfect map prediction horizon, s (0 = none)
+    /// The perfect map predictor over the true world (thesis §6.4.2); null unless prediction_s > 0.
+    std::unique_ptr<mapping::MapPredictor> predictor;
+    core::InputVector u_trim = core::InputVector::Zero();  ///< the held input before the first policy
+    control::InputLimits input_limits;
+    double control_period_s = 0.01;
+  };
+  struct Ports {
+    middleware::MailboxReader<MapPtr> map;
+    middleware::MailboxReader<EstimateMsg> estimate;
+    middleware::MailboxWriter<PolicyPtr> policy;
+    middleware::QueueWriter<PlanPtr, 256> log;
+    EventWriter events;
+  };
+  PlanningTask(const middleware::TaskConfig& config, Options options, Ports ports);
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
 
  private:
-  const Mission& mission_;
-  Channels& ch_;
+  /// The planning map for this cycle: the current snapshot or its prediction.
+  [[nodiscard]] MapPtr predictedMap(const EstimateMsg& estimate, core::TimeNs t_now_ns);
+  /// What the cycle did, for telemetry.
+  [[nodiscard]] std::shared_ptr<PlanRecord> record(const planning::PlanResult& result, const EstimateMsg& est) const;
+
+  Options o_;
+  Ports ports_;
   planning::NmpcPlanner planner_;
   MapPtr map_;
-  std::unique_ptr<planning::PlanResult> last_;        ///< previous cycle (warm start)
-  PolicyPtr in_use_;                                   ///< newest policy handed to control
-  std::shared_ptr<const PlanRecord> pending_record_;
+  std::unique_ptr<planning::PlanResult> last_;  ///< previous cycle (warm start)
+  PolicyPtr in_use_;                             ///< newest policy handed to control
+  std::shared_ptr<PlanRecord> pending_record_;
   PolicyPtr pending_policy_;
   std::uint64_t cycle_ = 0;
 
   // Observed-map additions (thesis §6.3–6.4).
-  /// The planning map for this cycle: the current snapshot or its prediction.
-  [[nodiscard]] MapPtr predictedMap(const EstimateMsg& estimate, core::TimeNs t_now_ns);
   bool frontier_horizon_ = false;
   mapping::FrontierSearch frontier_search_;
-  std::unique_ptr<mapping::MapPredictor> predictor_;  ///< only when prediction_s > 0
   mapping::OccupancyGrid2D predicted_grid_;
   core::Trajectory tracked_;  ///< trajectory of the newest feasible plan (empty before it)
   std::uint64_t predicted_seq_ = 0;

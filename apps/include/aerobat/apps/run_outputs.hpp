@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aerobat/apps/mission.hpp"
+#include "aerobat/core/modes.hpp"
 #include "aerobat/apps/report_svg.hpp"
 #include "aerobat/apps/telemetry_task.hpp"
 #include "aerobat/middleware/task_stats.hpp"
@@ -20,13 +21,13 @@ using TimingHistogram = std::vector<HistogramBin>;
 struct RunSummary {
   std::string mission;
   unsigned long seed = 0;
-  std::string clock;
-  std::string outcome;
+  core::ClockKind clock = core::ClockKind::kLockstep;
+  core::Outcome outcome = core::Outcome::kRunning;
   bool success = false;
   double goal_distance_m = 0.0;
   double flight_time_s = 0.0;
   double min_clearance_m = 0.0;
-  std::string estimator;              ///< truth | imu | ukf
+  core::EstimatorKind estimator = core::EstimatorKind::kTruth;
   double position_rmse_m = 0.0;       ///< over every published estimate, against the truth then
   double final_position_error_m = 0.0;
   std::uint64_t divergences = 0;      ///< estimator divergences (each followed by a re-initialisation)

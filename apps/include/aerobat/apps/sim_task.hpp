@@ -3,7 +3,8 @@
 /// The `sim` task: integrates the flat-plate dynamics with the latest command (RK4 sub-steps
 /// inside each period), samples the IMU, LIDAR and stereo camera at their rates, and ends the
 /// flight on goal, collision or time limit. Its outputs are visible at its release (they
-/// sample the world at that instant, DESIGN.md §4).
+/// sample the world at that instant, DESIGN.md §4). It is the only task that holds the true
+/// world; ground truth leaves it only as TruthSample (STYLE.md rule 12).
 
 #include <atomic>
 #include <functional>
@@ -11,26 +12,51 @@
 #include <string>
 
 #include "aerobat/apps/channels.hpp"
-#include "aerobat/apps/mission.hpp"
+#include "aerobat/core/modes.hpp"
 #include "aerobat/core/random.hpp"
 #include "aerobat/middleware/task.hpp"
+#include "aerobat/sim/airframe.hpp"
 #include "aerobat/sim/fixed_wing_dynamics.hpp"
 #include "aerobat/sim/imu_model.hpp"
 #include "aerobat/sim/lidar_model.hpp"
+#include "aerobat/sim/sensor_options.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
+#include "aerobat/sim/world.hpp"
 
 namespace aerobat::apps {
 
-enum class Outcome : int { kRunning, kReached, kCollided, kTimeout, kAborted };
-[[nodiscard]] const char* outcomeName(Outcome o) noexcept;
-
-/// The initial state: trim at the start pose, perturbed uniformly (thesis §6.6.5).
-[[nodiscard]] core::StateVector initialState(const Mission& mission);
+using Outcome = core::Outcome;
 
 class SimTask final : public middleware::Task {
  public:
+  struct Options {
+    std::shared_ptr<const sim::World> world;
+    sim::AirframeParams airframe;
+    core::StateVector x0 = core::StateVector::Zero();  ///< initial state (perturbed trim)
+    core::InputVector u_trim = core::InputVector::Zero();
+    Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+    double goal_tolerance_m = 0.5;
+    double time_limit_s = 60.0;
+    int substeps = 4;  ///< RK4 sub-steps per step
+    sim::ImuOptions imu;
+    sim::LidarOptions lidar;
+    sim::CameraOptions camera;
+    unsigned long seed = 1;
+  };
+  /// Unconnected sensor ports are not produced (no consumer in this mission).
+  struct Ports {
+    middleware::MailboxReader<CommandMsg> command;
+    middleware::MailboxWriter<TruthSample> truth_to_estimation;  ///< truth pass-through, servo feedback
+    middleware::QueueWriter<TruthSample, 4096> truth_log;
+    middleware::QueueWriter<core::ImuSample, 512> imu;
+    middleware::QueueWriter<core::LidarScan, 64> lidar;
+    middleware::QueueWriter<FramePtr, 8> frames_to_estimation;
+    middleware::QueueWriter<FramePtr, 8> frames_to_mapping;
+    EventWriter events;
+  };
+
   /// `request_stop` ends the run (the executor's requestStop); called from this task's thread.
-  SimTask(const Mission& mission, Channels& channels, std::function<void()> request_stop);
+  SimTask(const middleware::TaskConfig& config, Options options, Ports ports, std::function<void()> request_stop);
 
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
@@ -47,17 +73,13 @@ class SimTask final : public middleware::Task {
  private:
   void finishFlight(Outcome o, core::TimeNs t_ns, std::string_view detail);
 
-  const Mission& mission_;
-  Channels& ch_;
+  Options o_;
+  Ports ports_;
   std::function<void()> request_stop_;
   sim::FixedWingDynamics dynamics_;
   sim::ImuModel imu_;
   sim::LidarModel lidar_;
   std::unique_ptr<sim::StereoCamera> camera_;  ///< only when a consumer needs frames
-  bool want_lidar_ = false;
-  bool want_frames_ = false;
-  bool frames_to_mapping_ = false;     ///< stereo mapping reads frames
-  bool frames_to_estimation_ = false;  ///< S-UKF-LG reads frames
 
   core::StateVector x_;
   core::InputVector u_;          ///< command held since the last step (clamped)

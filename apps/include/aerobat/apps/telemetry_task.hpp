@@ -16,7 +16,6 @@
 
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/dds_bridge.hpp"
-#include "aerobat/apps/mission.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
 #include "aerobat/middleware/deadline_monitor.hpp"
 #include "aerobat/middleware/executor.hpp"
@@ -39,11 +38,26 @@ struct FlightLog {
 
 class TelemetryTask final : public middleware::Task {
  public:
-  /// `monitor_events` is the DeadlineMonitor's output queue (consumer: this task). `dds`
-  /// (may be null: DDS off) is owned by the task and used only from its step()/finish().
-  TelemetryTask(const Mission& mission, Channels& channels, const middleware::Executor& executor,
-                middleware::DeadlineMonitor::EventQueue& monitor_events, bool quiet,
-                std::unique_ptr<DdsBridge> dds = nullptr);
+  struct Options {
+    Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  ///< for the progress line
+    double task_stats_hz = 2.0;                        ///< aerobat/task_stats rate
+    double map_hz = 1.0;                               ///< aerobat/map and frontiers, at least
+    std::size_t reserve_samples = 0;                   ///< log capacity reserved up front
+    bool quiet = false;                                ///< no progress line
+  };
+  struct Ports {
+    middleware::QueueReader<TruthSample, 4096> truth_log;
+    middleware::QueueReader<EstimateMsg, 4096> estimate_log;
+    middleware::QueueReader<CommandMsg, 4096> command_log;
+    middleware::QueueReader<PlanPtr, 256> plan_log;
+    middleware::MailboxReader<MapPtr> map;
+    EventReader sim_events, estimation_events, planning_events, control_events;
+    middleware::QueueReader<core::Event, middleware::DeadlineMonitor::kEventCapacity> monitor_events;
+  };
+  /// `executor` gives the task statistics; `dds` (may be null: DDS off) is owned by the task
+  /// and used only from its step()/finish().
+  TelemetryTask(const middleware::TaskConfig& config, const Options& options, Ports ports,
+                const middleware::Executor& executor, std::unique_ptr<DdsBridge> dds = nullptr);
   void step(core::TimeNs t_release_ns) override;
   void finish() override;
 
@@ -67,11 +81,9 @@ class TelemetryTask final : public middleware::Task {
   void publish(const Marks& from, core::TimeNs t_run_ns, bool force);
   void printProgress();
 
-  const Mission& mission_;
-  Channels& ch_;
+  Options o_;
+  Ports ports_;
   const middleware::Executor& executor_;
-  middleware::DeadlineMonitor::EventQueue& monitor_events_;
-  bool quiet_;
   FlightLog log_;
   std::chrono::steady_clock::time_point next_print_;
   std::unique_ptr<DdsBridge> dds_;

@@ -6,6 +6,7 @@
 /// and which records every key read so that keys nobody read (typos, stale keys, unknown
 /// `--set` overrides) are rejected by rejectUnknownKeys() before anything starts.
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -16,6 +17,8 @@
 
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+
+#include "aerobat/core/enum_names.hpp"
 
 namespace aerobat::core {
 
@@ -57,6 +60,12 @@ class ConfigNode {
   /// A string that must be one of `allowed`.
   [[nodiscard]] std::string getEnum(const std::string& key, const std::string& fallback,
                                     const std::vector<std::string>& allowed) const;
+  /// An enum spelled as one of `table`'s names (core/enum_names.hpp); the error lists them.
+  template <typename E, std::size_t N>
+  [[nodiscard]] E getEnum(const std::string& key, E fallback, const std::array<EnumName<E>, N>& table) const {
+    const std::string text = getEnum(key, std::string(enumName(table, fallback)), enumNames(table));
+    return *parseEnum(table, text);
+  }
   /// A list of exactly `n` numbers (n < 0: any length).
   [[nodiscard]] std::vector<double> getNumbers(const std::string& key, const std::vector<double>& fallback,
                                                int n) const;

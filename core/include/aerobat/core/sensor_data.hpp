@@ -5,6 +5,9 @@
 /// ImuSample and LidarScan are fixed-size and never allocate when copied (Eigen members make them not
 /// formally trivially copyable), so they travel through SpscQueue by value without allocating;
 /// a StereoFrame is large and travels as std::shared_ptr<const StereoFrame>.
+/// They carry what a real sensor gives, never the true sensor pose: ground truth travels only
+/// in the simulator's truth samples (STYLE.md rule 12), and consumers take the pose from the
+/// estimate.
 
 #include <array>
 #include <cstdint>
@@ -35,13 +38,11 @@ struct ImuSample {
 struct LidarScan {
   static constexpr int kMaxBeams = 256;
   MsgHeader header;
-  Eigen::Vector3d p_SinW = Eigen::Vector3d::Zero();  ///< sensor origin in W, m
-  double yaw_StoW = 0.0;                              ///< sensor heading in W, rad
-  double angle_min = 0.0;                             ///< first beam, rad, relative to heading
-  double angle_increment = 0.0;                       ///< rad
-  double range_max = 0.0;                             ///< m; a beam at range_max hit nothing
+  double angle_min = 0.0;                 ///< first beam, rad, relative to the sensor's heading
+  double angle_increment = 0.0;           ///< rad
+  double range_max = 0.0;                 ///< m; a beam at range_max hit nothing
   int beam_count = 0;
-  std::array<float, kMaxBeams> ranges{};              ///< m
+  std::array<float, kMaxBeams> ranges{};  ///< m
 };
 
 /// Rectified stereo pair from a roll/pitch-gimballed camera with a horizontal baseline.
@@ -51,9 +52,6 @@ struct StereoFrame {
   ImageU8 right;
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  ///< pinhole intrinsics, pixels
   double baseline_m = 0.0;
-  /// Left camera pose at t_sample in W (camera frame: x right, y down, z forward).
-  Eigen::Matrix3d R_CtoW = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d p_CinW = Eigen::Vector3d::Zero();
 };
 
 static_assert(std::is_trivially_copyable_v<MsgHeader>);

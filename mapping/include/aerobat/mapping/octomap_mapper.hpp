@@ -85,11 +85,12 @@ class OctomapMapper {
   OctomapMapper(OctomapMapper&&) noexcept;
   OctomapMapper& operator=(OctomapMapper&&) noexcept;
 
-  /// Insert a planar LIDAR scan: beams from scan.p_SinW at yaw_StoW + angle_min + k·increment;
+  /// Insert a planar LIDAR scan taken from a sensor at p_SinW with heading yaw_StoW (rad; the
+  /// pose comes from the estimate: a scan carries none): beams at yaw_StoW + angle_min + k·increment;
   /// a beam shorter than range_max ends on a wall (the endpoint is moved 1 mm along the beam so
   /// that an exact face hit lands in the wall voxel, not the free one in front of it); a beam
   /// at range_max (or non-finite) carves free space only.
-  InsertStats insertLidarScan(const core::LidarScan& scan);
+  InsertStats insertLidarScan(const core::LidarScan& scan, const Eigen::Vector3d& p_SinW, double yaw_StoW);
   /// Insert a stereo measurement (StereoReconstruction::process output): each obstacle
   /// point's voxel occupied, free space carved along the rays to the cloud's free ends.
   InsertStats insertStereoCloud(const StereoCloud& cloud);

@@ -122,12 +122,10 @@ class StereoReconstruction {
   StereoReconstruction& operator=(StereoReconstruction&&) noexcept;
 
   /// The whole pipeline for one frame with the camera pose R_CtoW, p_CinW (left camera,
-  /// camera frame x right, y down, z forward). Fills `out` (buffers reused). Returns false
+  /// camera frame x right, y down, z forward; from the estimate: a frame carries no pose). Fills `out` (buffers reused). Returns false
   /// (and an empty cloud) when the frame is unusable (empty or mismatched images).
   bool process(const core::StereoFrame& frame, const Eigen::Matrix3d& R_CtoW, const Eigen::Vector3d& p_CinW,
                StereoCloud& out);
-  /// Same with the pose stamped in the frame.
-  bool process(const core::StereoFrame& frame, StereoCloud& out) { return process(frame, frame.R_CtoW, frame.p_CinW, out); }
 
   /// Disparity only (for measurements against the renderer's truth). Same rows as process().
   bool computeDisparity(const core::StereoFrame& frame, const Eigen::Matrix3d& R_CtoW, DisparityImage& out);

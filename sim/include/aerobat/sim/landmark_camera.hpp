@@ -34,8 +34,6 @@ struct LandmarkFrame {
   core::MsgHeader header;
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  ///< intrinsics, px
   double baseline_m = 0.0;
-  Eigen::Matrix3d R_CtoW = Eigen::Matrix3d::Identity();  ///< true left camera pose
-  Eigen::Vector3d p_CinW = Eigen::Vector3d::Zero();
   int count = 0;    ///< valid entries in observations
   int dropped = 0;  ///< visible landmarks left out because the frame was full
   std::array<LandmarkObservation, kMaxLandmarks> observations{};
