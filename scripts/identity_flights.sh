@@ -6,9 +6,10 @@
 #
 # The set covers every estimator (truth, imu, ukf), sensor (lidar, stereo), map mode (known,
 # observed), horizon rule (time, frontier_midpoint, frontier_prediction), map prediction, an
-# injected overrun, and every shipped world. `compare` checks trajectory.csv, events.jsonl and
-# map.bt of each flight and plans.csv without its wall-time columns; it exits non-zero on the
-# first set that differs anywhere and lists every flight that differs.
+# injected overrun, and every shipped world. `compare` checks trajectory.csv and map.bt of each
+# flight byte for byte, events.jsonl without its measured `exec_ms` values and plans.csv
+# without its wall-time columns (both are the machine's timing, not the flight's behaviour);
+# it lists every flight that differs and exits non-zero if any does.
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -65,6 +66,11 @@ plans_without_times() {
            { line = ""; for (i = 1; i <= NF; i++) if (!(i in drop)) line = line $i ","; print line }' "$1"
 }
 
+# events.jsonl with the measured execution time of deadline events blanked.
+events_without_times() {
+  sed -E 's/"exec_ms":[-+0-9.eE]+/"exec_ms":_/g' "$1"
+}
+
 case "${1:-}" in
   run)
     [ $# -ge 3 ] || usage
@@ -83,7 +89,7 @@ case "${1:-}" in
     differ=0
     for spec in "${FLIGHTS[@]}"; do
       name="${spec%%|*}"
-      for f in trajectory.csv events.jsonl map.bt; do
+      for f in trajectory.csv map.bt; do
         if [ -e "$a/$name/$f" ] || [ -e "$b/$name/$f" ]; then
           if ! cmp -s "$a/$name/$f" "$b/$name/$f"; then
             echo "DIFFERS: $name/$f"
@@ -91,6 +97,10 @@ case "${1:-}" in
           fi
         fi
       done
+      if ! cmp -s <(events_without_times "$a/$name/events.jsonl") <(events_without_times "$b/$name/events.jsonl"); then
+        echo "DIFFERS: $name/events.jsonl (without exec_ms)"
+        differ=1
+      fi
       if [ -e "$a/$name/plans.csv" ] || [ -e "$b/$name/plans.csv" ]; then
         if ! cmp -s <(plans_without_times "$a/$name/plans.csv") <(plans_without_times "$b/$name/plans.csv"); then
           echo "DIFFERS: $name/plans.csv (without wall times)"
