@@ -33,7 +33,7 @@ void BM_ImuToCommandLatency(benchmark::State& state, const char* estimator) {
   const Mission m = loadMission(std::string(AEROBAT_SOURCE_DIR) + "/config/missions/hallway.yaml",
                                 {limit, std::string("estimator=") + estimator});
   RunArgs args;
-  args.clock = "realtime";
+  args.clock = aerobat::core::ClockKind::kRealtime;
   args.quiet = true;
   args.no_dds = true;
   for (auto _ : state) {

@@ -28,7 +28,7 @@ TEST(DdsBridge, FlightWithoutWorkingDdsFliesOnAndSaysSoOnce) {
   Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml",
                           {"time_limit_s=1", "dds.interface=no-such-if0", "dds.domain=231"});
   RunArgs args;
-  args.clock = "lockstep";
+  args.clock = core::ClockKind::kLockstep;
   args.quiet = true;
   FlightLog log;
   const RunSummary s = flyMission(m, args, &log);
@@ -42,7 +42,7 @@ TEST(DdsBridge, FlightWithoutWorkingDdsFliesOnAndSaysSoOnce) {
 TEST(DdsBridge, NoDdsFlagLeavesDdsOff) {
   Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {"time_limit_s=0.5"});
   RunArgs args;
-  args.clock = "lockstep";
+  args.clock = core::ClockKind::kLockstep;
   args.quiet = true;
   args.no_dds = true;
   FlightLog log;

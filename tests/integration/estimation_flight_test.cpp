@@ -171,7 +171,7 @@ TEST(EstimationFlight, UkfRunsOnTheRealtimeExecutorThreads) {
   // only, with wide margins (the machine is shared).
   const Mission m = loadMission(hallway(), {"estimator=ukf", "time_limit_s=1.5"}, 4);
   RunArgs args;
-  args.clock = "realtime";
+  args.clock = core::ClockKind::kRealtime;
   args.quiet = true;
   FlightLog log;
   const RunSummary s = flyMission(m, args, &log);

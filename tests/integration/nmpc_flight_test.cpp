@@ -41,7 +41,7 @@ TEST(NmpcFlight, KnownMapHallwayReachesTheGoalInRealTime) {
 #endif
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {}, 2);
   RunArgs args;
-  args.clock = "realtime";
+  args.clock = core::ClockKind::kRealtime;
   args.quiet = true;
   FlightLog log;
   const RunSummary s = flyMission(m, args, &log);

@@ -40,7 +40,7 @@ OccupancyGrid2D observedAtStart(const sim::World& world) {
   lo.range_m = 4.0;  // short range: the corner is not seen yet
   sim::LidarModel lidar(world, lo, 1);
   OctomapMapper mapper;
-  (void)mapper.insertLidarScan(lidar.scan(0, V3(2.0, 2.5, 1.5), 0.0));
+  (void)mapper.insertLidarScan(lidar.scan(0, V3(2.0, 2.5, 1.5), 0.0), V3(2.0, 2.5, 1.5), 0.0);
   return mapper.slice(geometryOf(world));
 }
 

@@ -52,11 +52,37 @@ HorizonContext contextFor(const OccupancyGrid2D& grid, const V& goal, const V& v
 const V kStart(1.0, 5.0, 1.5);
 const V kGoal(28.0, 5.0, 1.5);
 
+/// The selectors as thesis Algorithm 3 has them: no horizon cap, no approach-speed cap, no
+/// intersection slide (the mission defaults switch all three on; each has its own test).
+FrontierHorizonOptions thesisOptions() {
+  FrontierHorizonOptions o;
+  o.max_horizon_s = 0.0;
+  o.approach_time_s = 0.0;
+  o.intersection_clearance_m = 0.0;
+  return o;
+}
+
+TEST(FrontierHorizonOptions, MissionDefaultsAreTheStructDefaultsAndReadTheirKeys) {
+  const FrontierHorizonOptions d;
+  EXPECT_DOUBLE_EQ(d.max_horizon_s, 1.5);
+  EXPECT_DOUBLE_EQ(d.approach_time_s, 1.2);
+  EXPECT_DOUBLE_EQ(d.intersection_clearance_m, 1.0);
+  const core::ConfigNode planner =
+      core::ConfigNode::parse("{frontier_max_horizon_s: 2, frontier_approach_time_s: 0}", "test");
+  FrontierHorizonOptions o;
+  o.readConfig(planner);
+  EXPECT_DOUBLE_EQ(o.max_horizon_s, 2.0);
+  EXPECT_DOUBLE_EQ(o.approach_time_s, 0.0);
+  EXPECT_DOUBLE_EQ(o.intersection_clearance_m, 1.0);
+  const core::ConfigNode bad = core::ConfigNode::parse("{frontier_approach_time_s: -1}", "test");
+  EXPECT_THROW(o.readConfig(bad), core::ConfigError);
+}
+
 TEST(FrontierMidpointSelector, PathCrossingAFrontierGoesToItsMidpoint) {
   const OccupancyGrid2D grid = corridor(10.0);  // frontier cells: column x in [9.9, 10), y in [2, 8]
   const TimedPath path = timed({kStart, kGoal});
   HorizonContext ctx = contextFor(grid, kGoal, kStart);
-  FrontierMidpointSelector selector;
+  FrontierMidpointSelector selector(thesisOptions());
   const HorizonPoint hp = selector.select(path, ctx);
   EXPECT_EQ(hp.rule, HorizonRule::kFrontierMidpoint);
   EXPECT_NEAR(hp.p_W.x(), 9.95, 1e-9);
@@ -75,7 +101,7 @@ TEST(FrontierMidpointSelector, GoesToTheFrontiersMiddleNotWhereThePathCrossesIt)
   const V start(1.0, 3.0, 1.5);
   const V goal(28.0, 3.0, 1.5);
   const TimedPath low = timed({start, goal});  // crosses the frontier 2 m below its middle
-  FrontierMidpointSelector selector;
+  FrontierMidpointSelector selector(thesisOptions());
   const HorizonPoint hp = selector.select(low, contextFor(grid, goal, start));
   EXPECT_EQ(hp.rule, HorizonRule::kFrontierMidpoint);
   EXPECT_NEAR(hp.p_W.x(), 9.95, 1e-9);
@@ -86,7 +112,7 @@ TEST(FrontierMidpointSelector, MeanOutsideFreeSpaceFallsBackToTheGroupsNearestCe
   // Past x = 10 only y in [2, 4.5] is unknown: the frontier is an L (the column at x = 9.95
   // and the row above the block, 20 m long) whose mean lies inside the unknown block.
   const OccupancyGrid2D grid = corridor(10.0, 2.0, 4.5);
-  FrontierMidpointSelector selector;
+  FrontierMidpointSelector selector(thesisOptions());
   const TimedPath along = timed({kStart, kGoal});
   // y = 5 passes 0.5 m above the block: its frontier cells (y < 4.6) are never entered.
   EXPECT_EQ(selector.select(along, contextFor(grid, kGoal, kStart)).rule, HorizonRule::kTimeHorizon);
@@ -109,7 +135,7 @@ TEST(FrontierMidpointSelector, PathInKnownSpaceGetsTheTimeHorizonPoint) {
   const OccupancyGrid2D grid = corridor(40.0);  // all known
   const TimedPath path = timed({kStart, kGoal});
   const HorizonContext ctx = contextFor(grid, kGoal, kStart);
-  FrontierMidpointSelector selector;
+  FrontierMidpointSelector selector(thesisOptions());
   TimeHorizonSelector time;
   const HorizonPoint hp = selector.select(path, ctx);
   const HorizonPoint ref = time.select(path, ctx);
@@ -127,7 +153,7 @@ TEST(FrontierMidpointSelector, UsesTheFrontiersItIsGiven) {
   const OccupancyGrid2D grid = corridor(10.0);
   const TimedPath path = timed({kStart, kGoal});
   HorizonContext ctx = contextFor(grid, kGoal, kStart);
-  FrontierMidpointSelector selector;
+  FrontierMidpointSelector selector(thesisOptions());
   const HorizonPoint searched = selector.select(path, ctx);
   ctx.frontiers = std::make_shared<const mapping::FrontierSet>(mapping::FrontierSearch().find(grid, kStart.head<2>()));
   const HorizonPoint given = selector.select(path, ctx);
@@ -146,7 +172,7 @@ TEST(FrontierMidpointSelector, StepIntoUnknownNextToAGroupCountsAsACrossing) {
   auto f = std::make_shared<mapping::FrontierSet>(mapping::FrontierSearch().find(grid, kStart.head<2>()));
   // Remove the labels on the path's row so the path skips from known free into unknown.
   for (int r = 45; r <= 54; ++r) f->labels[grid.index(99, r)] = mapping::FrontierSet::kNoGroup;
-  FrontierHorizonOptions o;
+  FrontierHorizonOptions o = thesisOptions();
   o.unknown_group_radius_m = 0.6;
   const std::optional<FrontierCrossing> x = findFrontierCrossing(path, grid, *f, o);
   ASSERT_TRUE(x.has_value());
@@ -164,7 +190,7 @@ TEST(FrontierMidpointSelector, IgnoresTheVehiclesOwnFrontierCells) {
     for (int c = 0; c < 9; ++c) grid.set(c, r, CellState::kUnknown);
   }
   const TimedPath path = timed({kStart, kGoal});
-  FrontierMidpointSelector selector;
+  FrontierMidpointSelector selector(thesisOptions());
   const HorizonPoint hp = selector.select(path, contextFor(grid, kGoal, kStart));
   EXPECT_EQ(hp.rule, HorizonRule::kFrontierMidpoint);
   EXPECT_NEAR(hp.p_W.x(), 9.95, 1e-9);  // the frontier ahead, not the one the vehicle sits on
@@ -181,7 +207,7 @@ TEST(FrontierPredictionSelector, HorizonIsWhereThePredictedPathCrossesTheCurrent
   const TimedPath path = timed({start, goal});
   HorizonContext ctx = contextFor(predicted, goal, start);
   ctx.current_grid = &current;
-  FrontierPredictionSelector selector;
+  FrontierPredictionSelector selector(thesisOptions());
   const HorizonPoint hp = selector.select(path, ctx);
   EXPECT_EQ(hp.rule, HorizonRule::kFrontierIntersection);
   EXPECT_NEAR(hp.p_W.x(), 9.9, 0.03);  // on the path, entering the frontier column
@@ -212,11 +238,11 @@ TEST(FrontierPredictionSelector, IntersectionNextToAWallSlidesAlongTheFrontierTo
   const TimedPath path = timed({start, goal});
   HorizonContext ctx = contextFor(predicted, goal, start);
   ctx.current_grid = &current;
-  const HorizonPoint on_path = FrontierPredictionSelector().select(path, ctx);  // default: off
+  const HorizonPoint on_path = FrontierPredictionSelector(thesisOptions()).select(path, ctx);  // slide off
   ASSERT_EQ(on_path.rule, HorizonRule::kFrontierIntersection);
   EXPECT_NEAR(on_path.p_W.y(), 2.5, 1e-9);
 
-  FrontierHorizonOptions o;
+  FrontierHorizonOptions o = thesisOptions();
   o.intersection_clearance_m = 1.0;
   const HorizonPoint hp = FrontierPredictionSelector(o).select(path, ctx);
   ASSERT_EQ(hp.rule, HorizonRule::kFrontierIntersection);
