@@ -1,5 +1,7 @@
 #include "aerobat/apps/json_writer.hpp"
 
+#include "aerobat/apps/text_escape.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -100,23 +102,24 @@ JsonWriter& JsonWriter::raw(std::string_view json) {
 
 std::string JsonWriter::quote(std::string_view s) {
   std::string q = "\"";
-  for (const char c : s) {
-    switch (c) {
+  // Ill-formed UTF-8 becomes U+FFFD: a JSON text is UTF-8 (RFC 8259 §8.1).
+  forEachCodePoint(s, [&q](char32_t cp, std::string_view bytes) {
+    switch (cp) {
       case '"': q += "\\\""; break;
       case '\\': q += "\\\\"; break;
       case '\n': q += "\\n"; break;
       case '\r': q += "\\r"; break;
       case '\t': q += "\\t"; break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        if (cp < 0x20) {
+          char buf[16];
+          std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(cp));
           q += buf;
         } else {
-          q += c;
+          q += bytes;
         }
     }
-  }
+  });
   q += '"';
   return q;
 }

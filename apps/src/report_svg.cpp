@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "aerobat/apps/text_escape.hpp"
+
 namespace aerobat::apps {
 namespace {
 
@@ -12,20 +14,6 @@ std::string fmt(double v, int prec = 2) {
   char buf[48];
   std::snprintf(buf, sizeof(buf), "%.*f", prec, v);
   return buf;
-}
-
-std::string escapeXml(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
 }
 
 /// World (m) to map-panel pixels, y flipped.

@@ -23,6 +23,16 @@ TEST(JsonWriter, EscapesAndNonFinite) {
   EXPECT_EQ(w.str(), R"({"s":"a\"b\\c\n\u0001","nan":null})");
 }
 
+TEST(JsonWriter, InvalidUtf8BecomesReplacementCharactersAndValidUtf8StaysAsIs) {
+  const std::string fffd = "\xEF\xBF\xBD";
+  EXPECT_EQ(JsonWriter::quote("a\xff" "b"), "\"a" + fffd + "b\"");
+  EXPECT_EQ(JsonWriter::quote("\xC3"), "\"" + fffd + "\"");                       // truncated sequence
+  EXPECT_EQ(JsonWriter::quote("\xC0\xAF"), "\"" + fffd + fffd + "\"");            // overlong '/'
+  EXPECT_EQ(JsonWriter::quote("\xED\xA0\x80"), "\"" + fffd + fffd + fffd + "\"");  // a surrogate
+  EXPECT_EQ(JsonWriter::quote("h\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x9B\xA9 \x7f"), "\"h\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x9B\xA9 \x7f\"");
+  EXPECT_EQ(JsonWriter::quote(std::string("a\0b\x1f", 4)), R"("a\u0000b\u001f")");
+}
+
 TEST(JsonWriter, DoublesRoundTrip) {
   JsonWriter w;
   w.value(0.1);
