@@ -1,6 +1,7 @@
 #include "aerobat/apps/cli.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <sstream>
 
 #include "aerobat/core/config.hpp"
@@ -37,6 +38,20 @@ double toDouble(const std::string& flag, const std::string& text) {
   return v;
 }
 
+/// A number that must be finite (from_chars accepts nan and inf).
+double toFiniteDouble(const std::string& flag, const std::string& text) {
+  const double v = toDouble(flag, text);
+  if (!std::isfinite(v)) throw ConfigError(flag + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+/// The value of --out: a directory name, never empty (an empty one would write nothing).
+const std::string& outDir(ArgCursor& c, const std::string& flag) {
+  const std::string& dir = c.value(flag);
+  if (dir.empty()) throw ConfigError(flag + ": empty directory name");
+  return dir;
+}
+
 long toLong(const std::string& flag, const std::string& text, long lo, long hi) {
   long v = 0;
   const auto* end = text.data() + text.size();
@@ -64,6 +79,11 @@ void checkSet(const std::string& kv) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw ConfigError("--set '" + kv + "': expected key=value (e.g. planner.rate_hz=10)");
+  }
+  // An empty value would silently restore the built-in default.
+  if (kv.find_first_not_of(" \t", eq + 1) == std::string::npos) {
+    throw ConfigError("--set '" + kv + "': empty value for " + kv.substr(0, eq) +
+                      " (expected key=value with a non-empty value)");
   }
 }
 
@@ -104,9 +124,9 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
         throw ConfigError("--clock: '" + r.clock + "' is not allowed (allowed: realtime, lockstep)");
       }
     } else if (a == "--seed") {
-      r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, 2'000'000'000));
+      r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, kMaxSeed));
     } else if (a == "--out") {
-      r.out_dir = c.value(a);
+      r.out_dir = outDir(c, a);
     } else if (a == "--set") {
       r.sets.push_back(c.value(a));
       checkSet(r.sets.back());
@@ -143,7 +163,9 @@ CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
       }
       auto values = split(kv.substr(eq + 1), ',');
       for (const auto& v : values) {
-        if (v.empty()) throw ConfigError("--vary '" + kv + "': empty value in the list");
+        if (v.find_first_not_of(" \t") == std::string::npos) {
+          throw ConfigError("--vary '" + kv + "': empty value in the list of " + kv.substr(0, eq));
+        }
       }
       r.varies.emplace_back(kv.substr(0, eq), values);
     } else if (a == "--set") {
@@ -152,9 +174,9 @@ CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
     } else if (a == "--jobs") {
       r.jobs = toLong(a, c.value(a), 1, 64);
     } else if (a == "--out") {
-      r.out_dir = c.value(a);
+      r.out_dir = outDir(c, a);
     } else if (a == "--seed") {
-      r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, 2'000'000'000));
+      r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, kMaxSeed));
     } else if (!a.empty() && a[0] == '-') {
       unknownFlag("campaign", a);
     } else if (r.mission.empty()) {
@@ -166,6 +188,13 @@ CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
   if (r.mission.empty()) throw ConfigError("campaign: a mission file is required");
   if (r.runs == 0) throw ConfigError("campaign: --runs N is required");
   if (r.out_dir.empty()) throw ConfigError("campaign: --out DIR is required");
+  // Run i flies seed + i: the last run's seed must be allowed too, or that run fails late.
+  const unsigned long last_seed = r.seed + static_cast<unsigned long>(r.runs) - 1;
+  if (last_seed > static_cast<unsigned long>(kMaxSeed)) {
+    throw ConfigError("campaign: --seed " + std::to_string(r.seed) + " with --runs " + std::to_string(r.runs) +
+                      " would use seeds up to " + std::to_string(last_seed) + " (allowed: 0 to " +
+                      std::to_string(kMaxSeed) + ")");
+  }
   return r;
 }
 
@@ -182,8 +211,14 @@ MonitorArgs parseMonitorArgs(const std::vector<std::string>& args) {
         throw ConfigError("--interface: '" + r.interface + "' is not an interface name or address (e.g. lo, eth0)");
       }
     } else if (a == "--duration") {
-      r.duration_s = toDouble(a, c.value(a));
-      if (!(r.duration_s > 0.0)) throw ConfigError("--duration: must be > 0 seconds");
+      const std::string& text = c.value(a);
+      r.duration_s = toDouble(a, text);
+      // Also keeps the end time (now + duration, in ns) far from overflowing.
+      if (!(r.duration_s > 0.0 && r.duration_s <= kMaxMonitorDurationS)) {
+        throw ConfigError("--duration: '" + text + "' is not allowed (allowed: more than 0 up to " +
+                          std::to_string(static_cast<long>(kMaxMonitorDurationS)) +
+                          " seconds; leave it out to run until Ctrl-C)");
+      }
     } else if (a == "--once") {
       r.once = true;
     } else if (a == "--json") {
@@ -207,13 +242,13 @@ RenderArgs parseRenderArgs(const std::vector<std::string>& args) {
       const std::string& p = c.value(a);
       const auto parts = split(p, ',');
       if (parts.size() != 4) throw ConfigError("--pose '" + p + "': expected x,y,z,yaw");
-      r.x = toDouble("--pose x", parts[0]);
-      r.y = toDouble("--pose y", parts[1]);
-      r.z = toDouble("--pose z", parts[2]);
-      r.yaw = toDouble("--pose yaw", parts[3]);
+      r.x = toFiniteDouble("--pose x", parts[0]);
+      r.y = toFiniteDouble("--pose y", parts[1]);
+      r.z = toFiniteDouble("--pose z", parts[2]);
+      r.yaw = toFiniteDouble("--pose yaw", parts[3]);
       have_pose = true;
     } else if (a == "--out") {
-      r.out_dir = c.value(a);
+      r.out_dir = outDir(c, a);
     } else if (a == "--set") {
       r.sets.push_back(c.value(a));
       checkSet(r.sets.back());
@@ -237,7 +272,7 @@ TrimArgs parseTrimArgs(const std::vector<std::string>& args) {
   while (!c.done()) {
     const std::string& a = c.next();
     if (a == "--speed") {
-      r.speed_mps = toDouble(a, c.value(a));
+      r.speed_mps = toFiniteDouble(a, c.value(a));
       if (!(r.speed_mps > 0.0)) throw ConfigError("--speed: must be > 0 m/s");
     } else if (!a.empty() && a[0] == '-') {
       unknownFlag("trim", a);

@@ -58,6 +58,11 @@ void ConfigNode::applyOverride(const std::string& assignment) {
   }
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  // An empty value parses as YAML null, which would silently restore the built-in default.
+  if (text.find_first_not_of(" \t") == std::string::npos) {
+    throw ConfigError("--set '" + assignment + "': empty value for " + key +
+                      " (expected key=value with a non-empty value)");
+  }
   YAML::Node value;
   try {
     value = YAML::Load(text);
@@ -83,11 +88,13 @@ void ConfigNode::applyOverride(const std::string& assignment) {
     if (!next.IsDefined() || next.IsNull()) {
       chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
       next = chain.back()[parts[i]];
+      ctx_->set_by.emplace(dotted(walked), dotted(key));  // a group only this override made
     }
     chain.push_back(next);
   }
   chain.back()[parts.back()] = value;
   ctx_->overridden.insert(dotted(key));
+  ctx_->set_by[dotted(key)] = dotted(key);
 }
 
 bool ConfigNode::has(const std::string& key) const {
@@ -170,8 +177,11 @@ void ConfigNode::rejectUnknownIn(const YAML::Node& node, const std::string& pref
           siblings.push_back(u.substr(parent.size()));
         }
       }
-      const bool from_set = ctx_->overridden.count(path) != 0;
-      std::string msg = (from_set ? "--set " + path : ctx_->file + ": " + path) + ": unknown key";
+      // A key an override made is that override's fault: name its whole dotted key.
+      const auto by = ctx_->set_by.find(path);
+      std::string msg = by == ctx_->set_by.end() ? ctx_->file + ": " + path + ": unknown key"
+                        : by->second == path     ? "--set " + path + ": unknown key"
+                                                 : "--set " + by->second + ": unknown key '" + path + "'";
       if (!siblings.empty()) msg += " (allowed here: " + joinWords(siblings) + ")";
       throw ConfigError(msg);
     }

@@ -82,6 +82,25 @@ TEST(ConfigNode, BadOverrideValueIsReportedAsSet) {
             "--set planner.rate_hz.x: 'planner.rate_hz' is a value, not a group of keys");
 }
 
+TEST(ConfigNode, AnEmptyOverrideValueIsRefusedNamingTheKey) {
+  auto c = ConfigNode::parse("sensor: stereo\n", "m.yaml");
+  EXPECT_EQ(errorOf([&] { c.applyOverride("sensor="); }),
+            "--set 'sensor=': empty value for sensor (expected key=value with a non-empty value)");
+  EXPECT_EQ(c.getEnum("sensor", "lidar", {"lidar", "stereo"}), "stereo") << "the refused override changed nothing";
+}
+
+TEST(ConfigNode, AnUnknownDottedOverrideNamesTheWholeKeyAndSet) {
+  auto c = ConfigNode::parse("planner: {rate_hz: 5}\n", "m.yaml");
+  c.applyOverride("no.such.key=1");
+  (void)c.child("planner").getNumber("rate_hz", 5.0, 0.1, 100.0);
+  EXPECT_EQ(errorOf([&] { c.rejectUnknownKeys(); }), "--set no.such.key: unknown key 'no' (allowed here: planner)");
+  auto d = ConfigNode::parse("planner: {rate_hz: 5}\n", "m.yaml");
+  d.applyOverride("planner.sub.key=1");
+  (void)d.child("planner").getNumber("rate_hz", 5.0, 0.1, 100.0);
+  EXPECT_EQ(errorOf([&] { d.rejectUnknownKeys(); }),
+            "--set planner.sub.key: unknown key 'planner.sub' (allowed here: rate_hz)");
+}
+
 TEST(ConfigNode, FileErrors) {
   EXPECT_EQ(errorOf([] { (void)ConfigNode::loadFile("/nonexistent/m.yaml"); }), "/nonexistent/m.yaml: file not found");
   const std::string path = ::testing::TempDir() + "/bad.yaml";

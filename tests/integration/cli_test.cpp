@@ -91,5 +91,50 @@ TEST(Cli, RenderAndTrimAndMonitor) {
             "--interface: 'lo\"/><x' is not an interface name or address (e.g. lo, eth0)");
 }
 
+TEST(Cli, CampaignSeedsMustAllBeInTheSeedRange) {
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--runs", "2", "--seed", "2000000000", "--out", "o"}); }),
+            "campaign: --seed 2000000000 with --runs 2 would use seeds up to 2000000001 (allowed: 0 to 2000000000)");
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--seed", "1999999999", "--runs", "2", "--out", "o"}); }),
+            "");
+}
+
+TEST(Cli, AnEmptyOutDirIsRefused) {
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--out", ""}); }), "--out: empty directory name");
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--runs", "1", "--out", ""}); }),
+            "--out: empty directory name");
+  EXPECT_EQ(errorOf([] { (void)parseRenderArgs({"w.yaml", "--pose", "1,2,1,0", "--out", ""}); }),
+            "--out: empty directory name");
+}
+
+TEST(Cli, AnEmptySetValueIsRefusedNamingTheKey) {
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--set", "sensor="}); }),
+            "--set 'sensor=': empty value for sensor (expected key=value with a non-empty value)");
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--runs", "1", "--out", "o", "--set", "planner.rate_hz="}); }),
+            "--set 'planner.rate_hz=': empty value for planner.rate_hz (expected key=value with a non-empty value)");
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--runs", "1", "--out", "o", "--vary", "sensor=lidar,"}); }),
+            "--vary 'sensor=lidar,': empty value in the list of sensor");
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--runs", "1", "--out", "o", "--vary", "sensor=,lidar"}); }),
+            "--vary 'sensor=,lidar': empty value in the list of sensor");
+}
+
+TEST(Cli, MonitorDurationMustBeFiniteAndAtMostAWeek) {
+  for (const char* bad : {"inf", "1e300", "nan", "-inf", "604801"}) {
+    const std::string msg = errorOf([bad] { (void)parseMonitorArgs({"--duration", bad}); });
+    EXPECT_NE(msg.find("--duration"), std::string::npos) << bad << ": " << msg;
+  }
+  EXPECT_EQ(errorOf([] { (void)parseMonitorArgs({"--duration", "inf"}); }),
+            "--duration: 'inf' is not allowed (allowed: more than 0 up to 604800 seconds; leave it out to run until Ctrl-C)");
+  EXPECT_DOUBLE_EQ(parseMonitorArgs({"--duration", "604800"}).duration_s, 604800.0);
+}
+
+TEST(Cli, RenderPoseMustBeFinite) {
+  for (const char* pose : {"8,9.6,1.5,nan", "inf,9.6,1.5,0", "8,-inf,1.5,0", "8,9.6,NaN,0"}) {
+    const std::string msg = errorOf([pose] { (void)parseRenderArgs({"w.yaml", "--pose", pose, "--out", "d"}); });
+    EXPECT_NE(msg.find("is not a finite number"), std::string::npos) << pose << ": " << msg;
+  }
+  EXPECT_EQ(errorOf([] { (void)parseRenderArgs({"w.yaml", "--pose", "8,9.6,1.5,nan", "--out", "d"}); }),
+            "--pose yaw: 'nan' is not a finite number");
+}
+
 }  // namespace
 }  // namespace aerobat::apps

@@ -11,6 +11,11 @@
 
 namespace aerobat::apps {
 
+/// Largest seed a run accepts (`--seed`, and `--seed` + runs - 1 of a campaign).
+inline constexpr long kMaxSeed = 2'000'000'000;
+/// Longest `monitor --duration`, s (a week; without --duration it runs until Ctrl-C).
+inline constexpr double kMaxMonitorDurationS = 7.0 * 24.0 * 3600.0;
+
 /// `--inject overrun:TASK:every=K:ms=M`: task TASK spends M extra ms on every K-th cycle.
 struct OverrunInjection {
   std::string task;

@@ -34,7 +34,9 @@ class ConfigNode {
   static ConfigNode parse(const std::string& text, const std::string& origin);
 
   /// Apply `key.sub=value` (value parsed as YAML, so `[30,12,1.5]` is a list). Creates the
-  /// path when absent; rejectUnknownKeys() later rejects keys that no options struct reads.
+  /// path when absent; rejectUnknownKeys() later rejects keys that no options struct reads,
+  /// naming the whole key of the override. An empty value is an error (it would read as null:
+  /// the built-in default).
   void applyOverride(const std::string& assignment);
 
   [[nodiscard]] bool has(const std::string& key) const;
@@ -82,6 +84,9 @@ class ConfigNode {
     std::filesystem::path dir;
     std::set<std::string> used;        // dotted keys read by a getter
     std::set<std::string> overridden;  // dotted keys set by applyOverride
+    /// Dotted keys an override created (its key, and groups that did not exist before it)
+    /// -> that override's whole key, for unknown-key errors.
+    std::map<std::string, std::string> set_by;
   };
   ConfigNode(YAML::Node node, std::shared_ptr<Context> ctx, std::string prefix)
       : node_(std::move(node)), ctx_(std::move(ctx)), prefix_(std::move(prefix)) {}
