@@ -68,17 +68,21 @@ class PgmReader {
   std::size_t pos_ = 0;
 };
 
-void readBinaryRaster(PgmReader& in, PgmImage& img) {
-  const std::size_t count = img.pixels.size();
-  const std::size_t bytes_per_sample = img.maxval > 255 ? 2 : 1;
-  const std::size_t need = count * bytes_per_sample;
+/// Refuse a raster whose `need` bytes are not all in the file, before anything is allocated.
+void requireBytes(const PgmReader& in, const PgmImage& img, std::size_t need, const char* what) {
   const std::size_t have = in.size() - in.pos();
   if (have < need) {
     std::ostringstream os;
-    os << "truncated: " << img.width << "x" << img.height << " image needs " << need << " bytes of pixel data, file has "
-       << have;
+    os << "truncated: " << img.width << "x" << img.height << " image needs " << what << need
+       << " bytes of pixel data, file has " << have;
     in.fail(os.str());
   }
+}
+
+void readBinaryRaster(PgmReader& in, PgmImage& img, std::size_t count) {
+  const std::size_t bytes_per_sample = img.maxval > 255 ? 2 : 1;
+  requireBytes(in, img, count * bytes_per_sample, "");
+  img.pixels.assign(count, 0);
   const std::size_t base = in.pos();
   for (std::size_t i = 0; i < count; ++i) {
     std::uint16_t v = 0;
@@ -92,7 +96,10 @@ void readBinaryRaster(PgmReader& in, PgmImage& img) {
   }
 }
 
-void readPlainRaster(PgmReader& in, PgmImage& img) {
+void readPlainRaster(PgmReader& in, PgmImage& img, std::size_t count) {
+  // Every sample is at least one digit, and samples are separated by whitespace.
+  requireBytes(in, img, 2 * count - 1, "at least ");
+  img.pixels.assign(count, 0);
   for (std::size_t i = 0; i < img.pixels.size(); ++i) {
     const long v = in.readInt("pixel " + std::to_string(i) + " of " + std::to_string(img.pixels.size()));
     if (v > img.maxval) in.fail("malformed: pixel value " + std::to_string(v) + " exceeds maxval " + std::to_string(img.maxval));
@@ -121,12 +128,18 @@ PgmImage parsePgm(const std::string& bytes, const std::string& origin) {
   img.width = static_cast<int>(w);
   img.height = static_cast<int>(h);
   img.maxval = static_cast<int>(maxval);
-  img.pixels.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+  const std::size_t count = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  if (count > kMaxPgmPixels) {
+    in.fail("image size " + std::to_string(w) + "x" + std::to_string(h) + " is " + std::to_string(count) +
+            " pixels, more than a world image may have (" + std::to_string(kMaxPgmPixels) + ", 64 Mpixel)");
+  }
+  // The raster is checked against the bytes present before it is allocated: a short file
+  // declaring a huge size costs nothing.
   if (binary) {
     in.skipOneSpace();
-    readBinaryRaster(in, img);
+    readBinaryRaster(in, img, count);
   } else {
-    readPlainRaster(in, img);
+    readPlainRaster(in, img, count);
   }
   return img;
 }
@@ -134,6 +147,12 @@ PgmImage parsePgm(const std::string& bytes, const std::string& origin) {
 PgmImage readPgm(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(path.string() + ": image file not found");
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  if (!ec && file_bytes > kMaxPgmFileBytes) {
+    throw ConfigError(path.string() + ": image file is " + std::to_string(file_bytes) +
+                      " bytes, more than a world image may be (" + std::to_string(kMaxPgmFileBytes) +
+                      " bytes, 256 MiB; a binary P5 image of the largest size fits)");
+  }
   std::ifstream f(path, std::ios::binary);
   if (!f) throw ConfigError(path.string() + ": cannot open image file");
   const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

@@ -11,6 +11,13 @@
 
 namespace aerobat::sim {
 
+/// Largest image a world may use, pixels (64 Mpixel: an 819 m square at 0.1 m). Checked from
+/// the header, before any pixel memory is allocated.
+inline constexpr std::size_t kMaxPgmPixels = std::size_t{64} * 1024 * 1024;
+/// Largest PGM file read, bytes (256 MiB: a 16-bit binary P5 of kMaxPgmPixels with room for
+/// its header). Checked before the file is read.
+inline constexpr std::uintmax_t kMaxPgmFileBytes = std::uintmax_t{256} * 1024 * 1024;
+
 /// A greyscale image as read from a PGM file. Row 0 is the top row of the picture.
 struct PgmImage {
   int width = 0;
@@ -24,7 +31,8 @@ struct PgmImage {
 };
 
 /// Read a P5 or P2 PGM. Throws core::ConfigError naming the file for a missing or unreadable
-/// file, a bad header (magic, size, maxval) or truncated / malformed pixel data.
+/// file, a file or image larger than kMaxPgmFileBytes / kMaxPgmPixels, a bad header (magic,
+/// size, maxval) or truncated / malformed pixel data.
 [[nodiscard]] PgmImage readPgm(const std::filesystem::path& path);
 
 /// Parse PGM bytes; `origin` names the source in error messages.
