@@ -36,7 +36,8 @@ constexpr std::size_t kLatestEvents = 8;
 /// One topic's reader, its deadline watcher and its meter.
 template <typename T>
 struct Sub {
-  Sub(const dds::Participant& p, TopicId topic) : id(topic), reader(p, topic, dds::readerQos(topic)) {}
+  Sub(const dds::Participant& p, TopicId topic, core::TimeNs t_join_ns)
+      : id(topic), reader(p, topic, dds::readerQos(topic)), meter(t_join_ns) {}
   TopicId id;
   dds::Reader<T> reader;
   /// State topics: a second reader requesting the deadline the writer offers (known once a
@@ -60,14 +61,14 @@ class Monitor {
   Monitor(int domain, const std::string& interface_name, std::FILE* trace)
       : trace_(trace),
         participant_(domain, interface_name),
-        truth_(participant_, TopicId::kTruth),
-        estimate_(participant_, TopicId::kEstimate),
-        control_(participant_, TopicId::kControl),
-        trajectory_(participant_, TopicId::kTrajectory),
-        map_(participant_, TopicId::kMap),
-        frontiers_(participant_, TopicId::kFrontiers),
-        task_stats_(participant_, TopicId::kTaskStats),
-        events_(participant_, TopicId::kEvents),
+        truth_(participant_, TopicId::kTruth, t_join_ns_),
+        estimate_(participant_, TopicId::kEstimate, t_join_ns_),
+        control_(participant_, TopicId::kControl, t_join_ns_),
+        trajectory_(participant_, TopicId::kTrajectory, t_join_ns_),
+        map_(participant_, TopicId::kMap, t_join_ns_),
+        frontiers_(participant_, TopicId::kFrontiers, t_join_ns_),
+        task_stats_(participant_, TopicId::kTaskStats, t_join_ns_),
+        events_(participant_, TopicId::kEvents, t_join_ns_),
         waitset_(dds::check(dds_create_waitset(participant_.handle()), "dds_create_waitset")) {
     forEach([&](auto& s) {
       dds::check(dds_set_status_mask(s.reader.handle(), DDS_DATA_AVAILABLE_STATUS), "dds_set_status_mask");
@@ -176,6 +177,9 @@ class Monitor {
 
   std::FILE* trace_ = nullptr;
   dds::Participant participant_;
+  /// When the readers were created: samples published before it reached this monitor as
+  /// history (transient-local) and are no latency (see TopicMeter).
+  core::TimeNs t_join_ns_ = dds::monotonicNowNs();
   Sub<aerobat_msg_VehicleState> truth_, estimate_;
   Sub<aerobat_msg_ControlInput> control_;
   Sub<aerobat_msg_Trajectory> trajectory_;

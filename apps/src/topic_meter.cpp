@@ -11,7 +11,9 @@ void TopicMeter::onSample(std::uint64_t seq, core::TimeNs t_publish_ns, core::Ti
   t_last_ns_ = t_recv_ns;
   ++received_;
   ++window_count_;
-  if (seq == 1 && last_seq_ > 1) {
+  if (received_ == 1) {
+    last_seq_ = seq;  // joined late or not: nothing before the first sample seen is a drop
+  } else if (seq == 1 && last_seq_ > 1) {
     last_seq_ = 1;  // the publisher restarted
   } else if (seq > last_seq_) {
     dropped_ += seq - last_seq_ - 1;
@@ -19,6 +21,7 @@ void TopicMeter::onSample(std::uint64_t seq, core::TimeNs t_publish_ns, core::Ti
   } else {
     ++out_of_order_;
   }
+  if (t_publish_ns < t_join_ns_) return;  // history delivered on joining: its age, not a latency
   const core::TimeNs lat = t_recv_ns - t_publish_ns;
   window_latency_ns_.push_back(lat);
   if (all_latency_ns_.size() < kMaxLatencies) all_latency_ns_.push_back(lat);

@@ -37,5 +37,27 @@ TEST(TopicMeter, RateAndLatencyPercentiles) {
   EXPECT_NEAR(m.latencyUs(0.5, true), 50.0, 1e-9);
 }
 
+TEST(TopicMeter, AMonitorJoiningLateCountsDropsFromTheFirstSeqItSees) {
+  TopicMeter m;
+  for (std::uint64_t s : {300, 301, 303, 304}) m.onSample(s, 0, 1000);
+  EXPECT_EQ(m.dropped(), 1u);  // 302 only: 1 to 299 went by before the monitor joined
+  EXPECT_EQ(m.outOfOrder(), 0u);
+  EXPECT_EQ(m.lastSeq(), 304u);
+}
+
+TEST(TopicMeter, SamplesPublishedBeforeTheJoinAreCountedButAreNoLatency) {
+  const core::TimeNs t_join = 5'000'000'000;
+  TopicMeter m(t_join);
+  // A transient-local sample published 0.9 s before the join, delivered on joining.
+  m.onSample(7, t_join - 900'000'000, t_join + 1'000'000);
+  EXPECT_EQ(m.received(), 1u);
+  EXPECT_TRUE(std::isnan(m.latencyUs(0.99, true)));
+  EXPECT_TRUE(std::isnan(m.latencyUs(0.99, false)));
+  m.onSample(8, t_join + 100'000'000, t_join + 100'250'000);
+  EXPECT_EQ(m.dropped(), 0u);
+  EXPECT_NEAR(m.latencyUs(0.99, true), 250.0, 1e-9);
+  EXPECT_NEAR(m.latencyUs(0.5, false), 250.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace aerobat::apps

@@ -5,6 +5,11 @@
 /// samples dropped between writer and reader (gaps in the per-topic seq). A plain class fed
 /// with numbers (no DDS), so it is unit-testable.
 ///
+/// A monitor may join a run late: drops are counted from the first seq it receives (the
+/// samples before it went by before it listened), and a sample published before the join
+/// time — the history a transient-local topic such as aerobat/map hands a late joiner — is
+/// counted as received but is no latency (its age is not a delivery time).
+///
 /// Threads: one thread (the monitor's).
 
 #include <cstdint>
@@ -19,9 +24,13 @@ class TopicMeter {
   /// Latencies kept for the whole-run percentiles (older ones are dropped beyond this).
   static constexpr std::size_t kMaxLatencies = 1'000'000;
 
+  /// `t_join_ns`: when the monitor started listening (CLOCK_MONOTONIC, as t_publish).
+  explicit TopicMeter(core::TimeNs t_join_ns = 0) noexcept : t_join_ns_(t_join_ns) {}
+
   /// One sample with sequence number `seq` (from 1), published at `t_publish_ns`, received at
   /// `t_recv_ns`. A seq below or equal to the last one counts as out of order / duplicate
-  /// (a restarted publisher starts again at 1: the gap accounting restarts with it).
+  /// (a restarted publisher starts again at 1: the gap accounting restarts with it). The
+  /// latency of a sample published before the join time is not recorded.
   void onSample(std::uint64_t seq, core::TimeNs t_publish_ns, core::TimeNs t_recv_ns);
 
   /// Latency percentile `q` in [0, 1] over the samples since the last window reset, µs
@@ -40,6 +49,7 @@ class TopicMeter {
   [[nodiscard]] std::uint64_t lastSeq() const noexcept { return last_seq_; }
 
  private:
+  core::TimeNs t_join_ns_ = 0;
   std::uint64_t received_ = 0;
   std::uint64_t dropped_ = 0;
   std::uint64_t out_of_order_ = 0;
