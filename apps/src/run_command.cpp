@@ -194,6 +194,7 @@ int runCommand(const RunArgs& args) {
       throw core::ConfigError("--inject: unknown task '" + inj.task + "' (allowed: " + core::joinWords(kTaskNames) + ")");
     }
   }
+  if (!args.out_dir.empty()) prepareOutputDir(args.out_dir);  // before anything flies
   if (!args.quiet) {
     std::printf("%s", mission.describe().c_str());
     std::fflush(stdout);

@@ -3,14 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <ostream>
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
 
+#include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/json_writer.hpp"
 #include "aerobat/apps/report_svg.hpp"
+#include "aerobat/apps/text_escape.hpp"
+#include "aerobat/core/config.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
+#include "aerobat/mapping/octree_binary.hpp"
 
 namespace aerobat::apps {
 
@@ -33,15 +37,7 @@ const TruthSample* truthAt(const std::vector<TruthSample>& truth, core::TimeNs t
   return &*(it - 1);
 }
 
-std::ofstream openOut(const std::filesystem::path& p) {
-  std::ofstream f(p);
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-  f.precision(9);
-  return f;
-}
-
-void writeTrajectoryCsv(const std::filesystem::path& p, const FlightLog& log) {
-  auto f = openOut(p);
+void writeTrajectoryCsv(std::ostream& f, const FlightLog& log) {
   static const char* kState[] = {"x",  "y",  "z",  "roll", "pitch", "yaw", "da", "de",
                                  "dr", "dt", "vx", "vy",   "vz",    "wx",  "wy", "wz"};
   f << "t";
@@ -83,8 +79,7 @@ void writeTrajectoryCsv(const std::filesystem::path& p, const FlightLog& log) {
   }
 }
 
-void writeTimingCsv(const std::filesystem::path& p, const RunSummary& s) {
-  auto f = openOut(p);
+void writeTimingCsv(std::ostream& f, const RunSummary& s) {
   f << "task,rate_hz,deadline_ms,cycles,deadline_misses,overruns,exec_p50_us,exec_p99_us,exec_max_us,"
        "jitter_p99_us,bucket_lo_us,bucket_hi_us,count\n";
   for (std::size_t i = 0; i < s.tasks.size(); ++i) {
@@ -104,15 +99,11 @@ void writeTimingCsv(const std::filesystem::path& p, const RunSummary& s) {
 
 /// plans.csv: one row per planning cycle (what it started from, where its horizon was, how
 /// the solve went), so a failed flight can be read cycle by cycle.
-void writePlansCsv(const std::filesystem::path& p, const FlightLog& log) {
-  auto f = openOut(p);
+void writePlansCsv(std::ostream& f, const FlightLog& log) {
   f << "t,seq,feasible,start_x,start_y,start_z,horizon_rule,horizon_x,horizon_y,horizon_z,horizon_speed_mps,"
        "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure,seed\n";
   for (const auto& pr : log.plans) {
-    std::string failure = pr->failure;
-    for (char& c : failure) {
-      if (c == ',' || c == '\n' || c == '"') c = ';';
-    }
+    const std::string failure = csvField(pr->failure);
     f << core::nsToSeconds(pr->header.t_sample_ns) << "," << pr->header.seq << "," << (pr->feasible ? 1 : 0) << ","
       << pr->start_W.x() << "," << pr->start_W.y() << "," << pr->start_W.z() << "," << pr->horizon_rule << ","
       << pr->horizon_W.x() << "," << pr->horizon_W.y() << "," << pr->horizon_W.z() << "," << pr->horizon_speed_mps
@@ -121,8 +112,7 @@ void writePlansCsv(const std::filesystem::path& p, const FlightLog& log) {
   }
 }
 
-void writeEventsJsonl(const std::filesystem::path& p, const FlightLog& log) {
-  auto f = openOut(p);
+void writeEventsJsonl(std::ostream& f, const FlightLog& log) {
   for (const auto& e : log.events) {
     JsonWriter w;
     w.beginObject()
@@ -142,9 +132,9 @@ void writeEventsJsonl(const std::filesystem::path& p, const FlightLog& log) {
 /// as an OctoMap: the surface of the occupied regions (occupied cells next to a non-occupied
 /// one) extruded to the wall height. Solid interiors are left out: no sensor sees them, and
 /// they would make the tree millions of nodes (seconds per run).
-void writeMapBt(const std::filesystem::path& p, const Mission& mission, const FlightLog& log) {
+void writeMapBt(std::ostream& f, const Mission& mission, const FlightLog& log) {
   if (log.observed_tree) {
-    if (!log.observed_tree->writeBinary(p)) throw std::runtime_error("cannot write " + p.string());
+    (void)log.observed_tree->writeBinary(f);  // a failed stream is the caller's to report
     return;
   }
   const double res = mission.world->resolution();
@@ -174,7 +164,10 @@ void writeMapBt(const std::filesystem::path& p, const Mission& mission, const Fl
     }
   }
   tree.updateInnerOccupancy();
-  if (!tree.writeBinary(p.string())) throw std::runtime_error("cannot write " + p.string());
+  // What OcTree::writeBinary writes, without its print on stderr.
+  tree.toMaxLikelihood();
+  tree.prune();
+  (void)mapping::writeOcTreeBinary(tree, f);
 }
 
 ReportData reportData(const Mission& mission, const FlightLog& log, const RunSummary& s) {
@@ -347,18 +340,48 @@ std::string summaryJson(const RunSummary& s) {
   return w.str() + "\n";
 }
 
+void prepareOutputDir(const std::filesystem::path& dir) {
+  const std::string what = "--out " + dir.string();
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw core::ConfigError(what + ": cannot create the directory (" + ec.message() + ")");
+  if (!std::filesystem::is_directory(dir, ec)) throw core::ConfigError(what + ": not a directory");
+  try {
+    const AtomicFile probe(dir / "summary.json");  // created and removed, as an output would be
+  } catch (const std::exception& e) {
+    throw core::ConfigError(what + ": not writable (" + e.what() + ")");
+  }
+}
+
 void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, const FlightLog& log,
                      const RunSummary& summary) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-  openOut(dir / "summary.json") << summaryJson(summary);
-  writeTrajectoryCsv(dir / "trajectory.csv", log);
-  writeTimingCsv(dir / "timing.csv", summary);
-  writeEventsJsonl(dir / "events.jsonl", log);
-  writePlansCsv(dir / "plans.csv", log);
-  writeMapBt(dir / "map.bt", mission, log);
-  openOut(dir / "report.svg") << renderReportSvg(reportData(mission, log, summary));
+  // Each file whole or not at all; a failed one does not keep the others from being written.
+  std::string failures;
+  const auto write = [&](const char* name, const auto& fill) {
+    try {
+      AtomicFile f(dir / name);
+      f.stream().precision(9);
+      fill(f.stream());
+      if (!f.stream()) throw std::runtime_error("cannot write " + (dir / name).string() + ": cannot format it");
+      f.commit();
+    } catch (const std::exception& e) {
+      failures += (failures.empty() ? "" : "; ") + std::string(e.what());
+    }
+  };
+  write("summary.json", [&](std::ostream& f) { f << summaryJson(summary); });
+  write("trajectory.csv", [&](std::ostream& f) { writeTrajectoryCsv(f, log); });
+  write("timing.csv", [&](std::ostream& f) { writeTimingCsv(f, summary); });
+  write("events.jsonl", [&](std::ostream& f) { writeEventsJsonl(f, log); });
+  write("plans.csv", [&](std::ostream& f) { writePlansCsv(f, log); });
+  write("map.bt", [&](std::ostream& f) {
+    f.precision(6);  // the stream default, which OctoMap's own writer uses for the resolution
+    writeMapBt(f, mission, log);
+  });
+  write("report.svg", [&](std::ostream& f) { f << renderReportSvg(reportData(mission, log, summary)); });
+  if (!failures.empty()) throw std::runtime_error(failures);
 }
 
 void printSummaryTable(const RunSummary& s) {

@@ -1,11 +1,16 @@
 #include "aerobat/apps/tool_commands.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "aerobat/apps/atomic_file.hpp"
+#include "aerobat/apps/run_outputs.hpp"
 #include "aerobat/core/config.hpp"
 #include "aerobat/sim/airframe.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
@@ -15,8 +20,11 @@
 namespace aerobat::apps {
 namespace {
 
+/// Encoded by the file's extension, written whole or not at all (AtomicFile).
 void writeImage(const std::filesystem::path& p, const cv::Mat& m) {
-  if (!cv::imwrite(p.string(), m)) throw std::runtime_error("cannot write " + p.string());
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(p.extension().string(), m, bytes)) throw std::runtime_error("cannot encode " + p.string());
+  writeFileAtomically(p, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 cv::Mat wrap(const core::ImageU8& img) {
@@ -40,9 +48,9 @@ int renderCommand(const RenderArgs& args) {
     throw core::ConfigError("--pose: (" + std::to_string(args.x) + ", " + std::to_string(args.y) + ", " +
                             std::to_string(args.z) + ") is inside a wall, the floor or the ceiling of " + args.world);
   }
-  const sim::StereoRender r = sim::renderStereoPair(world, options, p, args.yaw);
-  std::filesystem::create_directories(args.out_dir);
   const std::filesystem::path out(args.out_dir);
+  prepareOutputDir(out);
+  const sim::StereoRender r = sim::renderStereoPair(world, options, p, args.yaw);
   writeImage(out / "left.png", wrap(r.frame.left));
   writeImage(out / "right.png", wrap(r.frame.right));
   const auto& d = r.truth.depth;

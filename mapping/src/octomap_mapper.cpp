@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
+#include "aerobat/mapping/octree_binary.hpp"
 #include "aerobat/mapping/stereo_reconstruction.hpp"
 #include "octomap_mapper_impl.hpp"
 
@@ -117,8 +119,11 @@ InsertStats OctomapMapper::insertRays(const Eigen::Vector3d& origin_W, std::span
 }
 
 bool OctomapMapper::writeBinary(const std::filesystem::path& path) const {
-  return impl_->tree.writeBinaryConst(path.string());
+  std::ofstream out(path, std::ios::binary);
+  return out && writeBinary(out);
 }
+
+bool OctomapMapper::writeBinary(std::ostream& out) const { return writeOcTreeBinary(impl_->tree, out); }
 
 std::optional<bool> OctomapMapper::occupiedAt(const Eigen::Vector3d& p_W) const {
   const octomap::OcTreeNode* node = impl_->tree.search(toOcto(p_W));

@@ -26,6 +26,27 @@ using test::hallway;
 using test::ProcResult;
 using test::runExe;
 using test::readFile;
+using test::ExecOptions;
+using test::ExecResult;
+using test::runExeArgv;
+using test::isValidUtf8;
+
+/// A fresh, empty directory under the test temp dir.
+std::filesystem::path freshDir(const std::string& name) {
+  const auto d = std::filesystem::path(::testing::TempDir()) / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+/// The arguments of a one-second lockstep hallway flight writing into `out`.
+std::vector<std::string> shortFlight(const std::filesystem::path& out) {
+  return {"run", hallway(), "--clock", "lockstep", "--quiet", "--no-dds", "--set", "time_limit_s=1", "--out", out.string()};
+}
+
+const char* const kOutputFiles[] = {"summary.json", "trajectory.csv", "timing.csv", "events.jsonl",
+                                    "plans.csv",    "map.bt",         "report.svg"};
+
 
 TEST(RunCommand, LockstepFlightWritesEveryOutput) {
   const auto out = std::filesystem::path(::testing::TempDir()) / "run_outputs";
@@ -99,6 +120,116 @@ TEST(RunCommand, BadInputFailsBeforeAnythingStarts) {
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one line: " << r.out;
     EXPECT_EQ(r.out.find("flying"), std::string::npos) << "nothing may start: " << r.out;
   }
+}
+
+TEST(RunCommand, EmptyValuesAndUnknownDottedKeysAreRefusedBeforeTheFlight) {
+  const std::string m = hallway() + " --clock lockstep --set time_limit_s=1";
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      {"run " + m + " --out ''", "--out: empty directory name"},
+      {"run " + m + " --set sensor= --set estimator=", "--set 'sensor=': empty value for sensor"},
+      {"run " + m + " --set no.such.key=1", "--set no.such.key: unknown key 'no'"},
+  };
+  for (const auto& c : cases) {
+    const ProcResult r = runExe(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_EQ(r.out.find("hallway.yaml: no"), std::string::npos) << "the file is not to blame: " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one line: " << r.out;
+    EXPECT_EQ(r.out.find("flying"), std::string::npos) << "nothing may start: " << r.out;
+  }
+}
+
+TEST(RunCommand, AnOutDirThatCannotBeWrittenIsRefusedBeforeTheFlight) {
+  const auto dir = freshDir("bad_out");
+  std::ofstream(dir / "a_file") << "not a directory\n";
+  for (const std::string& out : {std::string("/proc/aerobat_no_such_dir"), (dir / "a_file").string(),
+                                (dir / "a_file" / "below").string()}) {
+    const ProcResult r = runExe("run " + hallway() + " --clock lockstep --set time_limit_s=1 --no-dds --out " + out);
+    EXPECT_EQ(r.code, 2) << out << "\n" << r.out;
+    EXPECT_NE(r.out.find("--out " + out), std::string::npos) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one line: " << r.out;
+    EXPECT_EQ(r.out.find("flying"), std::string::npos) << "nothing may start: " << r.out;
+  }
+}
+
+TEST(RunCommand, AWorldWithAHugePgmIsRefusedWithExit2NamingTheFileAtASmallPeakRss) {
+  const auto dir = freshDir("huge_world");
+  struct Case {
+    std::string name, bytes;
+  };
+  const Case cases[] = {{"huge.pgm", "P5\n100000 100000\n255\n"},
+                        {"short.pgm", "P5\n20000 20000\n255\n" + std::string(100, '\x7f')}};
+  for (const auto& c : cases) {
+    std::ofstream(dir / c.name, std::ios::binary) << c.bytes;
+    const auto world = dir / (c.name + ".yaml");
+    std::ofstream(world) << "image: " << c.name << "\nresolution: 0.1\norigin: [0, 0, 0]\nwall_height: 3\n";
+    const ExecResult r = runExeArgv({"run", hallway(), "--clock", "lockstep", "--no-dds", "--set", "world=" + world.string()});
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find((dir / c.name).string()), std::string::npos) << r.out;
+    EXPECT_LT(r.max_rss_kib, 400 * 1024) << "peak RSS of the refused run, KiB";
+  }
+}
+
+TEST(RunCommand, QuietPrintsNothingForACleanRun) {
+  const auto out = freshDir("quiet_run");
+  const ExecResult r = runExeArgv(shortFlight(out));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(RunCommand, SymlinksPlantedInOutAreReplacedNeverWrittenThrough) {
+  const auto out = freshDir("planted_out");
+  const auto victims = freshDir("planted_victims");
+  for (const char* f : kOutputFiles) {
+    std::ofstream(victims / f) << "precious\n";
+    std::filesystem::create_symlink(victims / f, out / f);
+  }
+  const ExecResult r = runExeArgv(shortFlight(out));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : kOutputFiles) {
+    EXPECT_TRUE(readFile(victims / f) == "precious\n") << f << " was written through its link";
+    EXPECT_FALSE(std::filesystem::is_symlink(out / f)) << f;
+    EXPECT_GT(std::filesystem::file_size(out / f), 0u) << f;
+  }
+}
+
+TEST(RunCommand, AWriteThatFailsLeavesNoPartialFile) {
+  const auto out = freshDir("failed_write");
+  // 64 KiB per file: summary.json fits, two seconds of trajectory.csv do not.
+  std::vector<std::string> args = shortFlight(out);
+  args[7] = "time_limit_s=2";
+  const ExecResult r = runExeArgv(args, ExecOptions{64 * 1024});
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("trajectory.csv"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out / "trajectory.csv")) << "a partial trajectory.csv was left";
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+  for (const auto& e : std::filesystem::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_NE(std::find(std::begin(kOutputFiles), std::end(kOutputFiles), name), std::end(kOutputFiles))
+        << "left behind: " << name;
+    EXPECT_LT(e.file_size(), 64u * 1024u) << name << " stops at the write limit";
+  }
+}
+
+TEST(RunCommand, ControlCharactersAndInvalidUtf8InTheMissionNameKeepOutputsWellFormed) {
+  const auto out = freshDir("odd_name");
+  std::vector<std::string> args = shortFlight(out);
+  args.push_back("--set");
+  args.push_back("name=\"a\\u0001b <&'\\\"> \xff\xfe end\"");
+  const ExecResult r = runExeArgv(args);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string json = readFile(out / "summary.json");
+  EXPECT_TRUE(isValidUtf8(json)) << json;
+  EXPECT_EQ(std::count_if(json.begin(), json.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }), 1)
+      << "raw control characters besides the final newline: " << json.substr(0, 80);
+  EXPECT_NE(json.find("\"mission\":\"a\\u0001b <&'\\\"> \xEF\xBF\xBD\xEF\xBF\xBD end\""), std::string::npos) << json.substr(0, 120);
+  const std::string svg = readFile(out / "report.svg");
+  EXPECT_TRUE(isValidUtf8(svg));
+  EXPECT_FALSE(test::hasXmlForbiddenChar(svg));
+  EXPECT_NE(svg.find("aerobat — a\xEF\xBF\xBD" "b &lt;&amp;&apos;&quot;&gt; \xEF\xBF\xBD\xEF\xBF\xBD end"), std::string::npos);
 }
 
 TEST(RunCommand, MalformedMissionYamlNamesFileAndLine) {

@@ -53,8 +53,13 @@ void summariseLog(const FlightLog& log, RunSummary& s);
 
 [[nodiscard]] std::string summaryJson(const RunSummary& s);
 
-/// Write every output file into `dir` (created). Throws std::runtime_error naming a file that
-/// could not be written.
+/// Make `dir` ready for the outputs of a run before anything flies: created when absent, and
+/// a directory this process can create files in. Throws core::ConfigError naming `--out DIR`.
+void prepareOutputDir(const std::filesystem::path& dir);
+
+/// Write every output file into `dir` (created), each whole or not at all (AtomicFile): a
+/// file that cannot be written is left out and the others are still written. Throws
+/// std::runtime_error naming every file that could not be written.
 void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, const FlightLog& log,
                      const RunSummary& summary);
 

@@ -31,6 +31,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <span>
@@ -110,8 +111,10 @@ class OctomapMapper {
   [[nodiscard]] std::size_t lastSliceCellsUpdated() const noexcept;
 
   /// Write the tree as an OctoMap binary file (map.bt, opens in octovis). Leaves the tree
-  /// unchanged (writeBinaryConst). Returns false when the file cannot be written.
+  /// unchanged (as writeBinaryConst). Returns false when the file cannot be written.
   bool writeBinary(const std::filesystem::path& path) const;
+  /// The same bytes into `out`; false when the stream failed.
+  bool writeBinary(std::ostream& out) const;
 
   /// Occupancy of the voxel holding p_W: nullopt when unknown, else true when occupied.
   /// (The flattened map holds its voxels at plane_z_m.)
