@@ -19,8 +19,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "aerobat/apps/json_writer.hpp"
+#include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/mission.hpp"
+#include "aerobat/apps/run_outputs.hpp"
 #include "aerobat/core/config.hpp"
 
 extern char** environ;
@@ -71,13 +72,6 @@ struct Running {
   Clock::time_point started;
 };
 
-std::string cellLabel(const CampaignCell& cell) {
-  if (cell.empty()) return "all";
-  std::string s;
-  for (const auto& [k, v] : cell) s += (s.empty() ? "" : " ") + k + "=" + v;
-  return s;
-}
-
 std::vector<std::string> runArguments(const CampaignArgs& args, const CampaignCell& cell, const Job& job) {
   std::vector<std::string> a = {"aerobat", "run", args.mission, "--clock", "lockstep", "--seed",
                                 std::to_string(job.seed), "--out", job.dir.string(), "--quiet", "--no-dds"};
@@ -97,7 +91,8 @@ pid_t spawnRun(const std::filesystem::path& exe, const std::vector<std::string>&
                const std::filesystem::path& log_path) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW,
+                                   0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   posix_spawn_file_actions_addclose(&actions, STDIN_FILENO);
   std::vector<char*> argv;
@@ -139,106 +134,82 @@ double numberOr(const YAML::Node& n, double fallback) {
   return n.as<double>();
 }
 
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  double s = 0.0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-/// Aggregates of one cell, shared by the markdown and JSON tables.
-struct CellFigures {
-  std::map<std::string, long> outcomes;
-  long crashed = 0;
-  std::vector<unsigned long> failed_seeds;  ///< completed without success, or crashed
-  double mean_flight_time_s = 0.0;          ///< successful runs
-  double median_goal_distance_m = 0.0;
-  double mean_rmse_m = 0.0;
-  double mean_final_error_m = 0.0;
-  double feasible_ratio = 0.0;
-  long long planning_misses = 0, control_misses = 0;
-  double mean_wall_s = 0.0;
-  double speedup = 0.0;  ///< simulated flight time / wall time, summed over completed runs
-};
-
-CellFigures figuresOf(const CampaignCellResult& c) {
-  CellFigures f;
-  std::vector<double> flight, goal, rmse, final_err, wall;
-  long long solves = 0, feasible = 0;
-  double sim_s = 0.0, wall_s = 0.0;
-  for (const auto& r : c.runs) {
-    if (!r.completed) {
-      ++f.crashed;
-      f.failed_seeds.push_back(r.seed);
-      continue;
-    }
-    ++f.outcomes[r.outcome];
-    if (r.success) {
-      flight.push_back(r.flight_time_s);
-    } else {
-      f.failed_seeds.push_back(r.seed);
-    }
-    goal.push_back(r.goal_distance_m);
-    rmse.push_back(r.position_rmse_m);
-    final_err.push_back(r.final_position_error_m);
-    wall.push_back(r.wall_s);
-    solves += r.solves;
-    feasible += r.feasible;
-    f.planning_misses += r.planning_misses;
-    f.control_misses += r.control_misses;
-    sim_s += r.flight_time_s;
-    wall_s += r.wall_s;
-  }
-  f.mean_flight_time_s = mean(flight);
-  f.median_goal_distance_m = median(goal);
-  f.mean_rmse_m = mean(rmse);
-  f.mean_final_error_m = mean(final_err);
-  f.feasible_ratio = solves ? static_cast<double>(feasible) / static_cast<double>(solves) : 0.0;
-  f.mean_wall_s = mean(wall);
-  f.speedup = wall_s > 0.0 ? sim_s / wall_s : 0.0;
-  return f;
-}
-
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), format, v);
-  return buf;
-}
-
-std::string ratio(const CampaignCellResult& c) {
-  return std::to_string(c.successes()) + "/" + std::to_string(c.runs.size());
-}
-
-/// Index of the cell whose settings are `want` (all keys), or npos.
-std::size_t findCell(const std::vector<CampaignCellResult>& cells, const CampaignCell& want) {
+/// Two settings whose folder names are equal would overwrite each other's runs.
+void checkDistinctFolders(const std::vector<CampaignCell>& cells) {
+  std::map<std::string, std::size_t> seen;
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (cells[i].cell == want) return i;
+    const auto [it, fresh] = seen.emplace(cellFolderName(cells[i]), i);
+    if (fresh) continue;
+    const std::string a = campaignCellLabel(cells[it->second]), b = campaignCellLabel(cells[i]);
+    if (a == b) throw core::ConfigError("campaign: the setting '" + a + "' is listed twice in --vary");
+    throw core::ConfigError("campaign: settings '" + a + "' and '" + b + "' would share the folder '" + it->first +
+                            "' (folder names keep letters, digits, '.', '-' and '_' and turn the rest into '_'; "
+                            "choose values that differ in those)");
   }
-  return std::string::npos;
 }
 
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+/// An error about a `--vary` value, which loadMission reports as an override (`--set K...`),
+/// said as `--vary K...`.
+std::string asVaryError(const std::string& message, const CampaignCell& cell) {
+  const std::string set = "--set ";
+  if (message.rfind(set, 0) != 0) return message;
+  const std::string key = message.substr(set.size(), message.find(':') - set.size());
+  for (const auto& [k, v] : cell) {
+    if (key == k || key.rfind(k + ".", 0) == 0) return "--vary " + message.substr(set.size());
+  }
+  return message;
+}
+
+/// Bad input fails here, before any run starts: folder names must differ and every cell's
+/// mission must load.
+void validateCampaign(const CampaignArgs& args, const std::vector<CampaignCell>& cells) {
+  checkDistinctFolders(cells);
+  for (const auto& cell : cells) {
+    std::vector<std::string> sets = args.sets;
+    for (const auto& [k, v] : cell) sets.push_back(k + "=" + v);
+    try {
+      (void)loadMission(args.mission, sets, args.seed);
+    } catch (const core::ConfigError& e) {
+      throw core::ConfigError(asVaryError(e.what(), cell));
+    }
+  }
+}
+
+/// A run directory must be a real directory: one planted as a link would take the run's
+/// outputs elsewhere.
+void makeRunDir(const std::filesystem::path& out, const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
+  for (auto p = dir; p != out && p.has_relative_path(); p = p.parent_path()) {
+    if (std::filesystem::is_symlink(p, ec)) {
+      throw std::runtime_error(p.string() + " is a symbolic link; a campaign writes only into folders it made");
+    }
+  }
+}
+
+/// What the run `job` left, given its wait status; `interrupted`: the campaign is stopping.
+CampaignRunResult collectRun(const Job& job, int status, bool interrupted) {
+  CampaignRunResult r;
+  const bool exited_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (exited_ok) {
+    try {
+      r = readRunSummary(job.dir / "summary.json");
+    } catch (const std::exception& e) {
+      r.failure = e.what();
+    }
+  } else {
+    r.failure = exitText(status);
+    const std::string last = lastLogLine(job.dir / "run.log");
+    if (!last.empty()) r.failure += ": " + last;
+    // Stopped with the campaign: by the signal itself, or exiting 128 + its number.
+    r.aborted = interrupted && (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) > 128));
+  }
+  r.seed = job.seed;
+  return r;
 }
 
 }  // namespace
-
-long CampaignCellResult::successes() const {
-  return static_cast<long>(std::count_if(runs.begin(), runs.end(), [](const auto& r) { return r.completed && r.success; }));
-}
-
-long CampaignCellResult::completed() const {
-  return static_cast<long>(std::count_if(runs.begin(), runs.end(), [](const auto& r) { return r.completed; }));
-}
 
 std::vector<CampaignCell> campaignCells(const CampaignArgs& args) {
   std::vector<CampaignCell> cells = {CampaignCell{}};
@@ -304,154 +275,16 @@ CampaignRunResult readRunSummary(const std::filesystem::path& summary_json) {
     throw std::runtime_error(summary_json.string() + ": bad field: " + e.what());
   }
   r.completed = true;
+  r.aborted = r.outcome == "aborted";
   return r;
-}
-
-std::string campaignTableMarkdown(const CampaignArgs& args, const std::vector<CampaignCellResult>& cells) {
-  std::string md = "# Campaign: " + args.mission + "\n\n";
-  md += std::to_string(args.runs) + " lockstep runs per setting, seeds " + std::to_string(args.seed) + "–" +
-        std::to_string(args.seed + static_cast<unsigned long>(args.runs) - 1) + ".";
-  for (const auto& s : args.sets) md += " `--set " + s + "`";
-  md += "\n\nSuccesses / runs (success: within the goal tolerance, no collision).\n\n";
-
-  const auto& vary = args.varies;
-  if (vary.empty()) {
-    md += "| mission | successes / runs |\n|---|---|\n| " + args.mission + " | " + ratio(cells.at(0)) + " |\n";
-  } else if (vary.size() == 1) {
-    md += "| " + vary[0].first + " | successes / runs |\n|---|---|\n";
-    for (const auto& c : cells) md += "| " + c.cell[0].second + " | " + ratio(c) + " |\n";
-  } else {
-    // Rows: combinations of every key but the last; columns: the last key's values.
-    const auto& [col_key, col_values] = vary.back();
-    std::string row_keys;
-    for (std::size_t i = 0; i + 1 < vary.size(); ++i) row_keys += (i ? ", " : "") + vary[i].first;
-    md += "| " + row_keys + " \\ " + col_key + " |";
-    for (const auto& v : col_values) md += " " + v + " |";
-    md += "\n|---|";
-    for (std::size_t i = 0; i < col_values.size(); ++i) md += "---|";
-    md += "\n";
-    for (std::size_t start = 0; start < cells.size(); start += col_values.size()) {
-      const CampaignCell& first = cells[start].cell;
-      std::string row_label;
-      for (std::size_t i = 0; i + 1 < first.size(); ++i) row_label += (i ? ", " : "") + first[i].second;
-      md += "| " + row_label + " |";
-      for (const auto& v : col_values) {
-        CampaignCell want(first.begin(), first.end() - 1);
-        want.emplace_back(col_key, v);
-        const std::size_t idx = findCell(cells, want);
-        md += " " + (idx == std::string::npos ? std::string("–") : ratio(cells[idx])) + " |";
-      }
-      md += "\n";
-    }
-  }
-
-  md += "\n## Per setting\n\n";
-  md += "| setting | successes | reached | collided | timeout | aborted | crashed | flight time (s, successes) "
-        "| goal distance p50 (m) | position RMSE (m) | final error (m) | feasible solves | planning misses "
-        "| control misses | wall per run (s) | × real time | failed seeds |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& c : cells) {
-    const CellFigures f = figuresOf(c);
-    auto count = [&f](const char* o) {
-      const auto it = f.outcomes.find(o);
-      return std::to_string(it == f.outcomes.end() ? 0 : it->second);
-    };
-    std::string seeds;
-    for (const auto s : f.failed_seeds) seeds += (seeds.empty() ? "" : " ") + std::to_string(s);
-    md += "| " + cellLabel(c.cell) + " | " + ratio(c) + " | " + count("reached") + " | " + count("collided") + " | " +
-          count("timeout") + " | " + count("aborted") + " | " + std::to_string(f.crashed) + " | " +
-          fmt("%.2f", f.mean_flight_time_s) + " | " + fmt("%.2f", f.median_goal_distance_m) + " | " +
-          fmt("%.3f", f.mean_rmse_m) + " | " + fmt("%.3f", f.mean_final_error_m) + " | " +
-          fmt("%.0f%%", 100.0 * f.feasible_ratio) + " | " + std::to_string(f.planning_misses) + " | " +
-          std::to_string(f.control_misses) + " | " + fmt("%.1f", f.mean_wall_s) + " | " + fmt("%.1f", f.speedup) +
-          " | " + (seeds.empty() ? "–" : seeds) + " |\n";
-  }
-  return md;
-}
-
-std::string campaignTableJson(const CampaignArgs& args, const std::vector<CampaignCellResult>& cells) {
-  JsonWriter w;
-  w.beginObject().field("mission", args.mission).field("runs_per_setting", args.runs).field("base_seed", args.seed);
-  w.key("sets").beginArray();
-  for (const auto& s : args.sets) w.value(s);
-  w.endArray();
-  w.key("vary").beginArray();
-  for (const auto& [k, values] : args.varies) {
-    w.beginObject().field("key", k).key("values").beginArray();
-    for (const auto& v : values) w.value(v);
-    w.endArray().endObject();
-  }
-  w.endArray();
-  w.key("cells").beginArray();
-  for (const auto& c : cells) {
-    const CellFigures f = figuresOf(c);
-    w.beginObject();
-    w.key("settings").beginObject();
-    for (const auto& [k, v] : c.cell) w.field(k, v);
-    w.endObject();
-    w.field("folder", cellFolderName(c.cell))
-        .field("runs", static_cast<long>(c.runs.size()))
-        .field("completed", c.completed())
-        .field("successes", c.successes())
-        .field("success_rate", c.runs.empty() ? 0.0 : static_cast<double>(c.successes()) / static_cast<double>(c.runs.size()));
-    w.key("outcomes").beginObject();
-    for (const auto& [o, n] : f.outcomes) w.field(o, n);
-    w.endObject();
-    w.field("crashed", f.crashed);
-    w.key("failed_seeds").beginArray();
-    for (const auto s : f.failed_seeds) w.value(s);
-    w.endArray();
-    w.field("mean_flight_time_s", f.mean_flight_time_s)
-        .field("median_goal_distance_m", f.median_goal_distance_m)
-        .field("mean_position_rmse_m", f.mean_rmse_m)
-        .field("mean_final_position_error_m", f.mean_final_error_m)
-        .field("planner_feasible_ratio", f.feasible_ratio)
-        .field("planning_deadline_misses", f.planning_misses)
-        .field("control_deadline_misses", f.control_misses)
-        .field("mean_wall_s", f.mean_wall_s)
-        .field("speedup_vs_realtime", f.speedup);
-    w.key("run_results").beginArray();
-    for (const auto& r : c.runs) {
-      w.beginObject().field("seed", r.seed).field("completed", r.completed);
-      if (!r.completed) {
-        w.field("failure", r.failure);
-      } else {
-        w.field("outcome", r.outcome)
-            .field("success", r.success)
-            .field("goal_distance_m", r.goal_distance_m)
-            .field("flight_time_s", r.flight_time_s)
-            .field("min_clearance_m", r.min_clearance_m)
-            .field("position_rmse_m", r.position_rmse_m)
-            .field("final_position_error_m", r.final_position_error_m)
-            .field("solves", r.solves)
-            .field("feasible", r.feasible)
-            .field("solve_p50_ms", r.solve_p50_ms)
-            .field("planning_deadline_misses", r.planning_misses)
-            .field("control_deadline_misses", r.control_misses)
-            .field("wall_s", r.wall_s);
-      }
-      w.endObject();
-    }
-    w.endArray();
-    w.endObject();
-  }
-  w.endArray().endObject();
-  return w.str() + "\n";
 }
 
 int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe) {
   const std::vector<CampaignCell> cells = campaignCells(args);
-  // Bad input fails here, before any run starts: every cell's mission must load.
-  for (const auto& cell : cells) {
-    std::vector<std::string> sets = args.sets;
-    for (const auto& [k, v] : cell) sets.push_back(k + "=" + v);
-    (void)loadMission(args.mission, sets, args.seed);
-  }
+  validateCampaign(args, cells);
   if (!std::filesystem::exists(exe)) throw std::runtime_error("cannot find the aerobat executable at " + exe.string());
   const std::filesystem::path out = args.out_dir;
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) throw std::runtime_error("cannot create " + out.string() + ": " + ec.message());
+  prepareOutputDir(out);
 
   std::vector<CampaignCellResult> results(cells.size());
   std::vector<Job> jobs;
@@ -479,8 +312,7 @@ int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe) 
     const bool stopping = g_campaign_interrupted.load();
     while (!stopping && next < jobs.size() && static_cast<long>(running.size()) < args.jobs) {
       const Job& job = jobs[next++];
-      std::filesystem::create_directories(job.dir, ec);
-      if (ec) throw std::runtime_error("cannot create " + job.dir.string() + ": " + ec.message());
+      makeRunDir(out, job.dir);
       const pid_t pid = spawnRun(exe, runArguments(args, cells[job.cell], job), job.dir / "run.log");
       running[pid] = {job, Clock::now()};
     }
@@ -502,22 +334,9 @@ int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe) 
     const Running done = it->second;
     running.erase(it);
     const double wall_s = std::chrono::duration<double>(Clock::now() - done.started).count();
-    CampaignRunResult r;
-    const bool exited_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (exited_ok) {
-      try {
-        r = readRunSummary(done.job.dir / "summary.json");
-      } catch (const std::exception& e) {
-        r.failure = e.what();
-      }
-    } else {
-      r.failure = exitText(status);
-      const std::string last = lastLogLine(done.job.dir / "run.log");
-      if (!last.empty()) r.failure += ": " + last;
-    }
-    r.seed = done.job.seed;
+    CampaignRunResult r = collectRun(done.job, status, g_campaign_interrupted.load());
     r.wall_s = wall_s;
-    if (!r.completed) ++crashed;
+    if (!r.completed && !r.aborted) ++crashed;
     CampaignCellResult& cell = results[done.job.cell];
     cell.runs[done.job.run] = r;
     ++finished;
@@ -525,10 +344,10 @@ int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe) 
     const double eta = finished ? elapsed / static_cast<double>(finished) * static_cast<double>(jobs.size() - finished) : 0.0;
     if (r.completed) {
       std::printf("[%4zu/%zu] %s seed %lu: %s, %.2f s flown, goal %.2f m (wall %.1f s; cell %ld/%ld; eta %.0f s)\n",
-                  finished, jobs.size(), cellLabel(cell.cell).c_str(), r.seed, r.outcome.c_str(), r.flight_time_s,
+                  finished, jobs.size(), campaignCellLabel(cell.cell).c_str(), r.seed, r.outcome.c_str(), r.flight_time_s,
                   r.goal_distance_m, wall_s, cell.successes(), cell.completed(), eta);
     } else {
-      std::printf("[%4zu/%zu] %s seed %lu: FAILED (%s); log in %s\n", finished, jobs.size(), cellLabel(cell.cell).c_str(),
+      std::printf("[%4zu/%zu] %s seed %lu: FAILED (%s); log in %s\n", finished, jobs.size(), campaignCellLabel(cell.cell).c_str(),
                   r.seed, r.failure.c_str(), (done.job.dir / "run.log").string().c_str());
     }
     std::fflush(stdout);
@@ -542,8 +361,8 @@ int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe) 
     runs.erase(runs.begin() + static_cast<std::ptrdiff_t>(jobs[i].run));
   }
   const std::string md = campaignTableMarkdown(args, results);
-  writeText(out / "table.md", md);
-  writeText(out / "table.json", campaignTableJson(args, results));
+  writeFileAtomically(out / "table.md", md);
+  writeFileAtomically(out / "table.json", campaignTableJson(args, results));
   std::printf("\n%s\ntables in %s and %s\n", md.c_str(), (out / "table.md").string().c_str(),
               (out / "table.json").string().c_str());
   if (interrupted) std::printf("campaign interrupted: %zu of %zu runs finished\n", finished, jobs.size());

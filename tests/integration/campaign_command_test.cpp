@@ -2,7 +2,9 @@
 // outputs, crash accounting and the bad-input contract.
 #include "aerobat/apps/campaign_command.hpp"
 
+#include <pthread.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -11,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -156,6 +159,125 @@ TEST(CampaignCommand, BadVaryValueFailsBeforeAnyRunStarts) {
   EXPECT_EQ(unknown.code, 2);
   EXPECT_NE(unknown.out.find("plannr"), std::string::npos) << unknown.out;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(CampaignCommand, SettingsWhoseFoldersCollideAreRefusedBeforeAnyRun) {
+  const auto out = std::filesystem::path(::testing::TempDir()) / "campaign_collide";
+  std::filesystem::remove_all(out);
+  const ProcResult r = runExe("campaign " + hallway() + " --runs 1 --out " + out.string() +
+                              " --set time_limit_s=1 --vary name=a:b,a_b");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("'name=a:b' and 'name=a_b' would share the folder 'name-a_b'"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(CampaignCommand, VaryErrorsSayVaryAndNameTheWholeKey) {
+  const auto out = std::filesystem::path(::testing::TempDir()) / "campaign_vary_words";
+  std::filesystem::remove_all(out);
+  const ProcResult bad = runExe("campaign " + hallway() + " --runs 1 --out " + out.string() +
+                                " --vary planner.horizon=time,sideways");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--vary planner.horizon: 'sideways' is not allowed"), std::string::npos) << bad.out;
+  EXPECT_EQ(bad.out.find("--set"), std::string::npos) << bad.out;
+  const ProcResult unknown = runExe("campaign " + hallway() + " --runs 1 --out " + out.string() + " --vary no.such.key=1,2");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.out.find("--vary no.such.key: unknown key 'no'"), std::string::npos) << unknown.out;
+  // A --set error still says --set.
+  const ProcResult set = runExe("campaign " + hallway() + " --runs 1 --out " + out.string() +
+                                " --set sensor=sonar --vary planner.horizon=time");
+  EXPECT_EQ(set.code, 2);
+  EXPECT_NE(set.out.find("--set sensor: 'sonar' is not allowed"), std::string::npos) << set.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(CampaignTable, AbortedRunsAreListedApartAndLeftOutOfTheSuccessRatio) {
+  CampaignArgs args = twoKeyArgs();
+  args.varies = {{"sensor", {"lidar"}}};
+  CampaignCellResult cell;
+  cell.cell = {{"sensor", "lidar"}};
+  cell.runs = {fakeRun(1, true), fakeRun(2, false), fakeRun(3, true)};
+  CampaignRunResult stopped = fakeRun(4, false);
+  stopped.outcome = "aborted";  // stopped by Ctrl-C, summary written (as readRunSummary reads it)
+  stopped.aborted = true;
+  cell.runs.push_back(stopped);
+  CampaignRunResult killed;  // stopped by Ctrl-C before it wrote a summary
+  killed.seed = 5;
+  killed.aborted = true;
+  killed.failure = "exit code 130";
+  cell.runs.push_back(killed);
+  EXPECT_EQ(cell.successes(), 2);
+  EXPECT_EQ(cell.aborted(), 2);
+
+  const std::string md = campaignTableMarkdown(args, {cell});
+  EXPECT_NE(md.find("| lidar | 2/3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("2 run(s) aborted (stopped by a signal), left out of the successes / runs above"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 2 | 4 5 |\n"), std::string::npos) << "failed seeds, then aborted seeds: " << md;
+
+  const YAML::Node j = YAML::Load(campaignTableJson(args, {cell}));
+  const YAML::Node c = j["cells"][0];
+  EXPECT_EQ(c["runs"].as<int>(), 5);
+  EXPECT_EQ(c["aborted"].as<int>(), 2);
+  EXPECT_EQ(c["successes"].as<int>(), 2);
+  EXPECT_DOUBLE_EQ(c["success_rate"].as<double>(), 2.0 / 3.0);
+  EXPECT_EQ(c["crashed"].as<int>(), 0);
+  ASSERT_EQ(c["failed_seeds"].size(), 1U);
+  EXPECT_EQ(c["failed_seeds"][0].as<int>(), 2);
+  ASSERT_EQ(c["aborted_seeds"].size(), 2U);
+  EXPECT_EQ(c["aborted_seeds"][1].as<int>(), 5);
+  EXPECT_TRUE(c["run_results"][4]["aborted"].as<bool>());
+  EXPECT_FALSE(c["run_results"][0]["aborted"].as<bool>());
+}
+
+TEST(CampaignRunSummary, AnAbortedOutcomeMarksTheRunAborted) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "campaign_summary_aborted";
+  std::filesystem::create_directories(dir);
+  const std::string rest = R"(,"success":false,"goal_distance_m":3,"flight_time_s":2,"min_clearance_m":1,)"
+                           R"("estimation":{},"planner":{},"tasks":{}})";
+  std::ofstream(dir / "a.json") << R"({"seed":4,"outcome":"aborted")" << rest;
+  std::ofstream(dir / "t.json") << R"({"seed":5,"outcome":"timeout")" << rest;
+  EXPECT_TRUE(readRunSummary(dir / "a.json").aborted);
+  EXPECT_FALSE(readRunSummary(dir / "t.json").aborted);
+}
+
+TEST(CampaignCommand, AnInterruptedCampaignCountsItsStoppedRunsAsAbortedNotCrashed) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "campaign_interrupt";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // Stands in for a run: exits 128 + SIGTERM when the campaign passes its signal on.
+  const auto script = dir / "fake_run.sh";
+  std::ofstream(script) << "#!/bin/sh\ntrap 'kill $!; exit 143' TERM\nsleep 60 &\necho ready\nwait $!\n";
+  std::filesystem::permissions(script, std::filesystem::perms::owner_all);
+  CampaignArgs a;
+  a.mission = hallway();
+  a.runs = 3;
+  a.jobs = 1;
+  a.out_dir = (dir / "out").string();
+  // SIGTERM reaches this (main) thread, blocked in waitpid(), once the first run has started.
+  sigset_t term;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  std::thread stopper([&] {
+    pthread_sigmask(SIG_BLOCK, &term, nullptr);
+    // "ready" in the run's log: its trap is installed.
+    for (int i = 0; i < 6000 && readFile(dir / "out" / "runs" / "seed_1" / "run.log").find("ready") == std::string::npos;
+         ++i) {
+      usleep(10'000);
+    }
+    kill(getpid(), SIGTERM);
+  });
+  const int code = campaignCommand(a, script);
+  stopper.join();
+  EXPECT_EQ(code, 1);
+  const YAML::Node j = YAML::LoadFile((dir / "out" / "table.json").string());
+  const YAML::Node c = j["cells"][0];
+  EXPECT_EQ(c["runs"].as<int>(), 1);  // runs never started are dropped
+  EXPECT_EQ(c["aborted"].as<int>(), 1);
+  EXPECT_EQ(c["crashed"].as<int>(), 0);
+  EXPECT_EQ(c["failed_seeds"].size(), 0U);
+  EXPECT_TRUE(c["run_results"][0]["aborted"].as<bool>());
+  EXPECT_NE(c["run_results"][0]["failure"].as<std::string>().find("exit code 143"), std::string::npos);
 }
 
 }  // namespace

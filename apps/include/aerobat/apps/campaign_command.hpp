@@ -28,14 +28,23 @@ using CampaignCell = std::vector<std::pair<std::string, std::string>>;
 /// nothing is varied.
 [[nodiscard]] std::vector<CampaignCell> campaignCells(const CampaignArgs& args);
 
-/// Folder name of a cell inside the campaign's output folder.
+/// Folder name of a cell inside the campaign's output folder. Characters other than letters,
+/// digits, `.`, `-` and `_` become `_`, so two settings may map to one name: campaignCommand
+/// refuses such a campaign before any run (core::ConfigError naming both settings).
 [[nodiscard]] std::string cellFolderName(const CampaignCell& cell);
+
+/// `key=value ...` of a cell, `all` when nothing is varied (progress lines, tables, errors).
+[[nodiscard]] std::string campaignCellLabel(const CampaignCell& cell);
 
 /// What one run left in its summary.json (or why it has none).
 struct CampaignRunResult {
   unsigned long seed = 0;
   bool completed = false;  ///< the child exited 0 and wrote a readable summary.json
   std::string failure;     ///< when not completed: exit status or unreadable summary
+  /// Stopped by a signal before it ended on its own (its summary says `aborted`, or it ended
+  /// by a signal or with exit code 128 + n while the campaign was being interrupted): listed
+  /// apart, neither a success nor a failure, and left out of the success ratio.
+  bool aborted = false;
   std::string outcome;     ///< reached | collided | timeout | aborted
   bool success = false;
   double goal_distance_m = 0.0;
@@ -58,16 +67,20 @@ struct CampaignCellResult {
   std::vector<CampaignRunResult> runs;  ///< in seed order
   [[nodiscard]] long successes() const;
   [[nodiscard]] long completed() const;
+  [[nodiscard]] long aborted() const;
 };
 
 /// table.md (thesis layout: rows = values of the first varied key, columns = the last one's;
-/// one row per combination of the middle keys) followed by a per-cell detail table.
+/// one row per combination of the middle keys) followed by a per-cell detail table. Aborted
+/// runs are counted and listed per setting, outside the successes / runs ratio.
 [[nodiscard]] std::string campaignTableMarkdown(const CampaignArgs& args, const std::vector<CampaignCellResult>& cells);
 [[nodiscard]] std::string campaignTableJson(const CampaignArgs& args, const std::vector<CampaignCellResult>& cells);
 
 /// The whole command. `exe` is the `aerobat` executable the runs are started from. Validates
-/// the mission once per cell (core::ConfigError before any run starts). Returns 0 when every
-/// run completed whatever its outcome, 1 when a run crashed or the campaign was interrupted.
+/// the settings' folder names and the mission once per cell, and prepares `--out`
+/// (core::ConfigError before any run starts; an error in a `--vary` value says `--vary`).
+/// Returns 0 when every run completed whatever its outcome, 1 when a run crashed or the
+/// campaign was interrupted.
 int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe);
 
 }  // namespace aerobat::apps
