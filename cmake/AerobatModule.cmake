@@ -35,9 +35,16 @@ function(aerobat_add_module name)
 endfunction()
 
 # aerobat_add_gtest(<name> SOURCES ... LIBS ...): one test binary, tests discovered by ctest.
+# A binary named in AEROBAT_REALTIME_CPU_TESTS gets RESOURCE_LOCK realtime_cpu on each of its
+# tests: ctest -j never runs two of them at once (real-time timing next to a heavy flight on
+# 2 cores is a flaky test).
 function(aerobat_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE aerobat_flags ${ARG_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "AEROBAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(props ENVIRONMENT "AEROBAT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(name IN_LIST AEROBAT_REALTIME_CPU_TESTS)
+    list(APPEND props RESOURCE_LOCK realtime_cpu)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()

@@ -9,6 +9,20 @@ function(aerobat_add_test_dir module)
   endforeach()
 endfunction()
 
+# Test binaries that run a real-time executor, a whole flight or many busy threads: they hold
+# the realtime_cpu lock (see aerobat_add_gtest), so that no two of them share the 2 cores.
+set(AEROBAT_REALTIME_CPU_TESTS
+  middleware_realtime_executor_test     # RealtimeExecutor.ReportsExactlyTheInjectedDeadlineMisses, ...
+  middleware_mailbox_stress_test
+  middleware_spsc_queue_stress_test
+  dds_dds_bridge_test                   # flights without DDS
+  integration_dds_monitor_test          # DdsMonitor.SeesEveryTopicAtItsNominalRateFromARealtimeRun, ...
+  integration_nmpc_flight_test          # a real-time and a lockstep hallway flight
+  integration_estimation_flight_test    # UKF flights, one on the real-time executor
+  integration_mapping_flight_test
+  integration_run_command_test
+  integration_campaign_command_test)    # campaigns of two runs at a time
+
 aerobat_add_test_dir(core LIBS aerobat::core)
 aerobat_add_test_dir(middleware LIBS aerobat::middleware)
 aerobat_add_test_dir(sim LIBS aerobat::sim Ceres::ceres)
