@@ -198,6 +198,7 @@ int runCommand(const RunArgs& args) {
     printWiring(mission, args);
     return 0;
   }
+  if (!args.out_dir.empty()) prepareOutputDir(args.out_dir);  // before anything flies
   if (!args.quiet) {
     std::printf("%s", mission.describe().c_str());
     std::fflush(stdout);
