@@ -26,6 +26,7 @@ include(cmake/AerobatDependencies.cmake)
 include(cmake/AerobatModule.cmake)
 
 add_subdirectory(core)
+add_subdirectory(model)
 add_subdirectory(middleware)
 add_subdirectory(sim)
 add_subdirectory(estimation)

@@ -2,8 +2,8 @@
 
 #include "aerobat/control/lqr.hpp"
 #include "aerobat/core/rotation.hpp"
-#include "aerobat/planning/linearization.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/model/linearization.hpp"
 
 namespace aerobat::apps {
 
@@ -15,11 +15,11 @@ constexpr double kHoldServoGain = 10.0;
 ControlTask::ControlTask(const Mission& mission, Channels& channels)
     : middleware::Task(mission.task("control")), mission_(mission), ch_(channels) {
   // The hold's gain, once, before any thread starts (the CARE solve takes milliseconds).
-  const sim::FixedWingDynamics dynamics(mission.airframe);
+  const model::FixedWingDynamics dynamics(mission.airframe);
   control::StateMatrix A;
   control::InputMatrix B;
   core::StateVector f;
-  planning::linearize(dynamics, mission.trim.x, mission.trim.u, A, B, &f);
+  model::linearize(dynamics, mission.trim.x, mission.trim.u, A, B, &f);
   trim_velocity_W_ = f.segment<3>(core::sx::kPos);
   const control::SquareMatrix<core::kStateDim> Q = mission.nmpc.tvlqr.Q_diag.asDiagonal();
   const control::SquareMatrix<core::kInputDim> R = mission.nmpc.tvlqr.R_diag.asDiagonal();
@@ -45,7 +45,7 @@ core::InputVector ControlTask::levelHoldCommand(core::TimeNs t_ns, core::TimeNs 
   return u.cwiseMax(mission_.input_limits.u_min).cwiseMin(mission_.input_limits.u_max);
 }
 
-core::InputVector ControlTask::holdCommand(const sim::TrimResult& trim, const core::StateVector& x,
+core::InputVector ControlTask::holdCommand(const model::TrimResult& trim, const core::StateVector& x,
                                            const control::InputLimits& limits) {
   core::InputVector u;
   u.head<3>() = kHoldServoGain * (trim.x.segment<3>(core::sx::kDefl) - x.segment<3>(core::sx::kDefl));

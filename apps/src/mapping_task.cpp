@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "aerobat/core/rotation.hpp"
-#include "aerobat/sim/camera_rig.hpp"
+#include "aerobat/model/camera_rig.hpp"
 
 namespace aerobat::apps {
 
@@ -89,7 +89,7 @@ void MappingTask::stepObserved(core::TimeNs t_release_ns) {
       continue;
     }
     const EstimatedSensorPose pose = extrapolatePose(est.value, frame->header.t_sample_ns);
-    const sim::CameraPose cam = sim::StereoRig::leftPose(pose.p_BinW, pose.yaw);
+    const model::CameraPose cam = model::StereoRig::leftPose(pose.p_BinW, pose.yaw);
     if (stereo_recon_->process(*frame, cam.R_CtoW, cam.p_CinW, cloud_)) {
       (void)mapper_->insertStereoCloud(cloud_);
       t_newest_ns = std::max(t_newest_ns, frame->header.t_sample_ns);

@@ -192,7 +192,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   // Resolve the files the mission names; their own errors name their own files.
   m.world = std::make_shared<const sim::World>(sim::World::loadFile(m.world_path));
   if (!root.child("planner").has("ceiling_m")) m.nmpc.transcription.ceiling_m = m.world->wallHeight();
-  m.airframe = sim::loadAirframe(m.airframe_path);
+  m.airframe = model::loadAirframe(m.airframe_path);
   const auto& lim = m.airframe.limits;
   m.input_limits.u_min << -lim.surface_rate_max_rad_s, lim.throttle_min;
   m.input_limits.u_max << lim.surface_rate_max_rad_s, lim.throttle_max;
@@ -202,7 +202,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
     r = (r > 0.0 ? r : m.airframe.collision_radius_m) + m.estimation_margin_m;
     m.nmpc.geometry.rrt.radius_m += m.estimation_margin_m;
   }
-  m.trim = sim::trimLevelFlight(m.airframe, m.start.speed_mps);
+  m.trim = model::trimLevelFlight(m.airframe, m.start.speed_mps);
   if (!m.trim.success) {
     start.fail("speed", "no level-flight trim at " + std::to_string(m.start.speed_mps) + " m/s for airframe '" +
                             m.airframe.name + "': " + m.trim.message);

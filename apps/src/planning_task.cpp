@@ -3,8 +3,8 @@
 #include <optional>
 
 #include "aerobat/apps/mapping_task.hpp"
+#include "aerobat/model/camera_rig.hpp"
 #include "aerobat/planning/known_space.hpp"
-#include "aerobat/sim/camera_rig.hpp"
 
 namespace aerobat::apps {
 
@@ -36,7 +36,7 @@ MapPtr PlanningTask::predictedMap(const EstimateMsg& estimate, core::TimeNs t_no
       p = extrapolatePose(estimate, t_ns);
     }
     mapping::SensorPose s;
-    s.p_W = stereo ? sim::StereoRig::leftPose(p.p_BinW, p.yaw).p_CinW : p.p_BinW;
+    s.p_W = stereo ? model::StereoRig::leftPose(p.p_BinW, p.yaw).p_CinW : p.p_BinW;
     s.yaw = p.yaw;
     return s;
   };

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "aerobat/sim/integrator.hpp"
+#include "aerobat/model/integrator.hpp"
 
 namespace aerobat::apps {
 
@@ -63,8 +63,8 @@ void SimTask::step(core::TimeNs t_release_ns) {
     const double dt = core::nsToSeconds(t_release_ns - t_last_ns_);
     // The command that was visible over the last interval (zero-order hold).
     const auto cmd = ch_.command.read();
-    if (cmd.generation > 0) u_ = sim::clampInput(mission_.airframe, cmd.value.u);
-    x_ = sim::rk4Step(dynamics_, x_, u_, dt, mission_.sim_substeps);
+    if (cmd.generation > 0) u_ = model::clampInput(mission_.airframe, cmd.value.u);
+    x_ = model::rk4Step(dynamics_, x_, u_, dt, mission_.sim_substeps);
   }
   t_last_ns_ = t_release_ns;
   ++cycle_;

@@ -7,9 +7,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "aerobat/core/config.hpp"
-#include "aerobat/sim/airframe.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/trim.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
-#include "aerobat/sim/trim.hpp"
 #include "aerobat/sim/world.hpp"
 
 namespace aerobat::apps {
@@ -65,9 +65,9 @@ int renderCommand(const RenderArgs& args) {
 }
 
 int trimCommand(const TrimArgs& args) {
-  const sim::AirframeParams params = sim::loadAirframe(args.airframe);
-  const sim::TrimResult trim = sim::trimLevelFlight(params, args.speed_mps);
-  std::printf("%s", sim::formatTrim(trim).c_str());
+  const model::AirframeParams params = model::loadAirframe(args.airframe);
+  const model::TrimResult trim = model::trimLevelFlight(params, args.speed_mps);
+  std::printf("%s", model::formatTrim(trim).c_str());
   return trim.success ? 0 : 1;
 }
 

@@ -1,5 +1,5 @@
 # FR23 indoor aircraft: Twisted Hobbys Edge 540 EPP, flat-plate component model of thesis §3.1
-# (eq. 3.1–3.2). Loaded by aerobat::sim::loadAirframe (sim/include/aerobat/sim/airframe.hpp).
+# (eq. 3.1–3.2). Loaded by aerobat::model::loadAirframe (model/include/aerobat/model/airframe.hpp).
 #
 # Sources (see /work/shared/reference/airframes.md):
 #   FR23     Basescu et al., "Agile Fixed-Wing UAVs for Urban Swarm Operations", Field Robotics 3
@@ -23,7 +23,7 @@
 # d_e > 0 trailing edge down (nose down), d_r > 0 trailing edge left (nose left). A plate's
 # positive deflection moves its trailing edge towards -normal; `sign` maps the state deflection.
 #
-# Checked with the trim solver (tests/sim/trim_test.cpp): level trims exist from 3 to 12 m/s.
+# Checked with the trim solver (tests/model/trim_test.cpp): level trims exist from 3 to 12 m/s.
 
 name: edge540
 mass_kg: 0.120                       # FR23 §5

@@ -1,6 +1,6 @@
 # McFoamy (0.484 kg, 0.864 m span foam aerobat) in the flat-plate component model of thesis
 # §3.1 — a second, larger airframe to check that nothing is tuned to the Edge 540 alone.
-# Loaded by aerobat::sim::loadAirframe (sim/include/aerobat/sim/airframe.hpp).
+# Loaded by aerobat::model::loadAirframe (model/include/aerobat/model/airframe.hpp).
 #
 # Source: joshlevin88/McFoamy-Optimal-Control, Config Files/McFoamy_FM.m and McFoamy_Geom.m
 # (Khan & Nahon component model), figures summarised in /work/shared/reference/airframes.md.

@@ -8,7 +8,7 @@ CameraPoseW StereoCameraModel::leftCamera(const Eigen::Matrix3d& R_BtoW, const E
   const double yaw = std::atan2(R_BtoW(1, 0), R_BtoW(0, 0));
   const double c = std::cos(yaw), s = std::sin(yaw);
   CameraPoseW cam;
-  // Columns: camera x (right), y (down), z (forward) in W; same as sim::StereoRig::leftPose.
+  // Columns: camera x (right), y (down), z (forward) in W; same as model::StereoRig::leftPose.
   cam.R_CtoW << s, 0.0, c,  //
       -c, 0.0, s,           //
       0.0, -1.0, 0.0;

@@ -25,7 +25,7 @@ MapPredictor::MapPredictor(const sim::World& world, const MapPredictorOptions& o
     if (!(options_.stereo_max_depth_m > 0.0)) {
       throw std::invalid_argument("MapPredictorOptions: stereo_max_depth_m must be > 0");
     }
-    if (!(options_.camera.hfov_rad > 0.0 && options_.camera.hfov_rad < 3.1)) {
+    if (!(options_.camera.geometry.hfov_rad > 0.0 && options_.camera.geometry.hfov_rad < 3.1)) {
       throw std::invalid_argument("MapPredictorOptions: camera.hfov_rad must be in (0, 3.1)");
     }
   }
@@ -64,7 +64,7 @@ PredictionStats MapPredictor::predict(const OccupancyGrid2D& current, std::span<
       }
     } else {
       const int n = options_.stereo_rays;
-      const double fov = options_.camera.hfov_rad;
+      const double fov = options_.camera.geometry.hfov_rad;
       for (int k = 0; k < n; ++k) {
         const double off = fov * (static_cast<double>(k) / (n - 1) - 0.5);
         const double range = options_.stereo_max_depth_m / std::cos(off);  // depth limit along the optical axis

@@ -39,7 +39,7 @@ KnotVector boundInvScale(const core::StateVector& inv_defect_scale) {
 
 class DirectTranscription::Impl final : public ceres::EvaluationCallback {
  public:
-  Impl(const sim::FixedWingDynamics& dynamics, const TranscriptionOptions& options)
+  Impl(const model::FixedWingDynamics& dynamics, const TranscriptionOptions& options)
       : dynamics_(dynamics),
         options_(options),
         n_(options.knots),
@@ -100,7 +100,7 @@ class DirectTranscription::Impl final : public ceres::EvaluationCallback {
     Impl* impl_;
   };
 
-  sim::FixedWingDynamics dynamics_;
+  model::FixedWingDynamics dynamics_;
   TranscriptionOptions options_;
   int n_;
   double radius_;
@@ -326,7 +326,7 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   return result;
 }
 
-DirectTranscription::DirectTranscription(const sim::FixedWingDynamics& dynamics, const TranscriptionOptions& options)
+DirectTranscription::DirectTranscription(const model::FixedWingDynamics& dynamics, const TranscriptionOptions& options)
     : impl_(std::make_unique<Impl>(dynamics, options)) {}
 
 DirectTranscription::~DirectTranscription() = default;

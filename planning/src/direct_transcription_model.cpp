@@ -5,7 +5,7 @@
 
 namespace aerobat::planning::detail {
 
-HermiteSimpsonModel::HermiteSimpsonModel(const sim::FixedWingDynamics& dynamics, int intervals)
+HermiteSimpsonModel::HermiteSimpsonModel(const model::FixedWingDynamics& dynamics, int intervals)
     : dynamics_(dynamics),
       intervals_(intervals),
       knots_(static_cast<std::size_t>(intervals) + 1),
@@ -16,7 +16,7 @@ void HermiteSimpsonModel::evaluate(const std::vector<KnotVector>& z, double h, b
     const KnotVector& zk = z[static_cast<std::size_t>(k)];
     KnotEval& e = knots_[static_cast<std::size_t>(k)];
     if (jacobians) {
-      derivativeAndJacobian(dynamics_, zk.head<kX>(), zk.tail<kU>(), e.f, e.F);
+      model::derivativeAndJacobian(dynamics_, zk.head<kX>(), zk.tail<kU>(), e.f, e.F);
     } else {
       e.f = dynamics_.derivative<double>(zk.head<kX>(), zk.tail<kU>());
     }
@@ -31,7 +31,7 @@ void HermiteSimpsonModel::evaluate(const std::vector<KnotVector>& z, double h, b
     e.uc = 0.5 * (z0.tail<kU>() + z1.tail<kU>());
     Jac Fc;
     if (jacobians) {
-      derivativeAndJacobian(dynamics_, e.xc, e.uc, e.fc, Fc);
+      model::derivativeAndJacobian(dynamics_, e.xc, e.uc, e.fc, Fc);
     } else {
       e.fc = dynamics_.derivative<double>(e.xc, e.uc);
     }

@@ -14,8 +14,8 @@
 
 #include "aerobat/core/vehicle_state.hpp"
 #include "aerobat/mapping/distance_field.hpp"
-#include "aerobat/planning/linearization.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/model/linearization.hpp"
 
 namespace aerobat::planning::detail {
 
@@ -24,7 +24,7 @@ inline constexpr int kU = core::kInputDim;
 inline constexpr int kZ = kX + kU;
 
 using KnotVector = Eigen::Matrix<double, kZ, 1>;
-using Jac = StateInputJacobian;  // 16 × 20
+using Jac = model::StateInputJacobian;  // 16 × 20
 
 struct KnotEval {
   core::StateVector f;
@@ -45,7 +45,7 @@ struct IntervalEval {
 
 class HermiteSimpsonModel {
  public:
-  HermiteSimpsonModel(const sim::FixedWingDynamics& dynamics, int intervals);
+  HermiteSimpsonModel(const model::FixedWingDynamics& dynamics, int intervals);
 
   /// Evaluate at (z, h); z.size() == intervals + 1.
   void evaluate(const std::vector<KnotVector>& z, double h, bool jacobians);
@@ -53,10 +53,10 @@ class HermiteSimpsonModel {
   [[nodiscard]] int intervals() const noexcept { return intervals_; }
   [[nodiscard]] const KnotEval& knot(int k) const { return knots_[static_cast<std::size_t>(k)]; }
   [[nodiscard]] const IntervalEval& interval(int k) const { return intervals_eval_[static_cast<std::size_t>(k)]; }
-  [[nodiscard]] const sim::FixedWingDynamics& dynamics() const noexcept { return dynamics_; }
+  [[nodiscard]] const model::FixedWingDynamics& dynamics() const noexcept { return dynamics_; }
 
  private:
-  const sim::FixedWingDynamics& dynamics_;
+  const model::FixedWingDynamics& dynamics_;
   int intervals_;
   std::vector<KnotEval> knots_;
   std::vector<IntervalEval> intervals_eval_;

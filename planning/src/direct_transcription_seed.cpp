@@ -23,7 +23,7 @@ constexpr int kYaw = core::sx::kEuler + 2;
 
 /// Bounds shared by every knot (thesis eq. 4.1: x_min ≤ x_k ≤ x_max, u_min ≤ u_k ≤ u_max).
 void stateInputBounds(const SeedContext& ctx, KnotVector& lo, KnotVector& hi) {
-  const sim::AirframeParams& a = ctx.dynamics.params();
+  const model::AirframeParams& a = ctx.dynamics.params();
   const TranscriptionOptions& o = ctx.options;
   lo.setConstant(-kUnbounded);
   hi.setConstant(kUnbounded);

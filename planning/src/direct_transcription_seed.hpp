@@ -13,7 +13,7 @@
 namespace aerobat::planning::detail {
 
 struct SeedContext {
-  const sim::FixedWingDynamics& dynamics;
+  const model::FixedWingDynamics& dynamics;
   const TranscriptionOptions& options;
   int intervals;
   double z_low_m;   ///< floor + r (knots 1..N)

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "aerobat/core/rotation.hpp"
-#include "aerobat/planning/linearization.hpp"
+#include "aerobat/model/linearization.hpp"
 #include "aerobat/planning/path_timed.hpp"
 
 namespace aerobat::planning {
@@ -106,7 +106,7 @@ std::string NmpcOptions::describe() const {
   return os.str();
 }
 
-NmpcPlanner::NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions& options, std::uint64_t seed)
+NmpcPlanner::NmpcPlanner(const model::AirframeParams& airframe, const NmpcOptions& options, std::uint64_t seed)
     : options_(options),
       dynamics_(airframe),
       rrt_(options.geometry.rrt, seed),
@@ -120,7 +120,7 @@ NmpcPlanner::NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions&
       chooser_(FrontierChoiceOptions{options.geometry.rrt.radius_m}) {
   const auto& lim = airframe.limits;
   for (double v = lim.speed_min_mps; v <= lim.speed_max_mps + 1e-9; v += kTrimStep_mps) {
-    sim::TrimResult t = sim::trimLevelFlight(airframe, v);
+    model::TrimResult t = model::trimLevelFlight(airframe, v);
     if (t.success) trims_.push_back(std::move(t));
   }
   if (trims_.empty()) {
@@ -130,15 +130,15 @@ NmpcPlanner::NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions&
 
 NmpcPlanner::~NmpcPlanner() = default;
 
-sim::TrimResult NmpcPlanner::trimAt(double speed_mps) const {
+model::TrimResult NmpcPlanner::trimAt(double speed_mps) const {
   if (speed_mps <= trims_.front().airspeed_mps) return trims_.front();
   if (speed_mps >= trims_.back().airspeed_mps) return trims_.back();
   std::size_t i = 1;
   while (trims_[i].airspeed_mps < speed_mps) ++i;
-  const sim::TrimResult& a = trims_[i - 1];
-  const sim::TrimResult& b = trims_[i];
+  const model::TrimResult& a = trims_[i - 1];
+  const model::TrimResult& b = trims_[i];
   const double f = (speed_mps - a.airspeed_mps) / (b.airspeed_mps - a.airspeed_mps);
-  sim::TrimResult t = a;
+  model::TrimResult t = a;
   t.airspeed_mps = speed_mps;
   t.x = (1.0 - f) * a.x + f * b.x;
   t.u = (1.0 - f) * a.u + f * b.u;
@@ -160,7 +160,7 @@ core::StateVector NmpcPlanner::horizonState(const HorizonPoint& horizon, const c
   }
   const Eigen::Vector2d v_xy = horizon.v_W.head<2>();
   const double yaw = v_xy.norm() > 1e-6 ? std::atan2(v_xy.y(), v_xy.x()) : start[core::sx::kEuler + 2];
-  const sim::TrimResult trim = trimAt(horizon.v_W.norm());
+  const model::TrimResult trim = trimAt(horizon.v_W.norm());
   return trim.stateAt(p, yaw);
 }
 
@@ -385,7 +385,7 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
 
   // 6. TVLQR gains (thesis §4.4, eq. 4.3–4.4).
   t = Clock::now();
-  control::TvlqrResult gains = tvlqr_.solve(res.trajectory, makeLinearization(dynamics_), res.seq);
+  control::TvlqrResult gains = tvlqr_.solve(res.trajectory, model::makeLinearization(dynamics_), res.seq);
   res.tvlqr = gains.stats;
   res.timings.tvlqr_ms = msSince(t);
   if (!gains.ok) return done("tvlqr: Riccati integration diverged");

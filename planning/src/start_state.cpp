@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "aerobat/sim/integrator.hpp"
+#include "aerobat/model/integrator.hpp"
 
 namespace aerobat::planning {
 
-core::StateVector predictStartState(const sim::FixedWingDynamics& dynamics, const core::StateVector& x_now,
+core::StateVector predictStartState(const model::FixedWingDynamics& dynamics, const core::StateVector& x_now,
                                     core::TimeNs t_now_ns, double latency_s, const CommandModel& command) {
   if (!(latency_s > 0.0)) return x_now;
   const double period = command.control_period_s > 0.0 ? command.control_period_s : latency_s;
@@ -18,7 +18,7 @@ core::StateVector predictStartState(const sim::FixedWingDynamics& dynamics, cons
   for (int i = 0; i < steps; ++i) {
     const core::TimeNs t = t_now_ns + core::secondsToNs(i * dt);
     const core::InputVector u = use_policy ? command.policy->evaluate(t, x, command.limits) : command.held_input;
-    x = sim::rk4Step(dynamics, x, u, dt, 2);
+    x = model::rk4Step(dynamics, x, u, dt, 2);
   }
   return x;
 }

@@ -3,7 +3,7 @@
 namespace aerobat::sim {
 
 LandmarkCamera::LandmarkCamera(const World& world, const CameraOptions& options, std::uint64_t seed) noexcept
-    : world_(world), options_(options), rig_(options), rng_(core::Rng::stream(seed, "landmarks")) {}
+    : world_(world), options_(options), rig_(options.geometry), rng_(core::Rng::stream(seed, "landmarks")) {}
 
 bool LandmarkCamera::lineOfSight(const Eigen::Vector3d& p_CinW, const Eigen::Vector3d& p_W) const noexcept {
   const Eigen::Vector3d d = p_W - p_CinW;
@@ -15,7 +15,7 @@ bool LandmarkCamera::lineOfSight(const Eigen::Vector3d& p_CinW, const Eigen::Vec
 
 void LandmarkCamera::observe(core::TimeNs t_sample_ns, const Eigen::Vector3d& p_BinW, double yaw,
                              LandmarkFrame& out) noexcept {
-  const PinholeIntrinsics& k = rig_.intrinsics();
+  const model::PinholeIntrinsics& k = rig_.intrinsics();
   out.header.t_sample_ns = t_sample_ns;
   out.header.seq = seq_++;
   out.fx = k.fx;
@@ -23,8 +23,8 @@ void LandmarkCamera::observe(core::TimeNs t_sample_ns, const Eigen::Vector3d& p_
   out.cx = k.cx;
   out.cy = k.cy;
   out.baseline_m = rig_.baseline();
-  const CameraPose left = StereoRig::leftPose(p_BinW, yaw);
-  const CameraPose right = rig_.rightPose(p_BinW, yaw);
+  const model::CameraPose left = model::StereoRig::leftPose(p_BinW, yaw);
+  const model::CameraPose right = rig_.rightPose(p_BinW, yaw);
   out.R_CtoW = left.R_CtoW;
   out.p_CinW = left.p_CinW;
   out.count = 0;

@@ -75,10 +75,7 @@ std::string LidarOptions::describe() const {
 CameraOptions CameraOptions::fromConfig(const core::ConfigNode& cfg) {
   CameraOptions o;
   o.rate_hz = cfg.getNumber("rate_hz", o.rate_hz, 1.0, 1000.0);
-  o.width = static_cast<int>(cfg.getInt("width", o.width, 16, 4096));
-  o.height = static_cast<int>(cfg.getInt("height", o.height, 16, 4096));
-  o.hfov_rad = cfg.getNumber("hfov_rad", o.hfov_rad, 0.1, 3.0);
-  o.baseline_m = cfg.getNumber("baseline_m", o.baseline_m, 0.01, 2.0);
+  o.geometry = model::CameraGeometry::fromConfig(cfg);
   o.pixel_noise_sigma = cfg.getNumber("pixel_noise_sigma", o.pixel_noise_sigma, 0.0, 50.0);
   o.landmark_noise_sigma = cfg.getNumber("landmark_noise_sigma", o.landmark_noise_sigma, 0.0, 50.0);
   return o;
@@ -86,8 +83,9 @@ CameraOptions CameraOptions::fromConfig(const core::ConfigNode& cfg) {
 
 std::string CameraOptions::describe() const {
   std::ostringstream os;
-  os << "camera: " << rate_hz << " Hz, " << width << "x" << height << ", hfov " << hfov_rad << " rad, baseline "
-     << baseline_m << " m, pixel noise " << pixel_noise_sigma << ", landmark noise " << landmark_noise_sigma << " px";
+  const model::CameraGeometry& g = geometry;
+  os << "camera: " << rate_hz << " Hz, " << g.width << "x" << g.height << ", hfov " << g.hfov_rad << " rad, baseline "
+     << g.baseline_m << " m, pixel noise " << pixel_noise_sigma << ", landmark noise " << landmark_noise_sigma << " px";
   return os.str();
 }
 

@@ -27,11 +27,11 @@ std::uint8_t toU8(float v) noexcept { return static_cast<std::uint8_t>(std::clam
 StereoCamera::StereoCamera(const World& world, const CameraOptions& options, std::uint64_t seed)
     : world_(world),
       options_(options),
-      rig_(options),
+      rig_(options.geometry),
       textures_(SurfaceTextures::make()),
       rng_(core::Rng::stream(seed, "camera")),
-      columns_(static_cast<std::size_t>(options.width)),
-      row_buffer_(static_cast<std::size_t>(options.width)) {
+      columns_(static_cast<std::size_t>(options.geometry.width)),
+      row_buffer_(static_cast<std::size_t>(options.geometry.width)) {
   // Standardised so the table itself has exactly zero mean and unit variance.
   std::vector<double> draws(std::size_t{1} << kNoiseTableBits);
   double sum = 0.0, sum_sq = 0.0;
@@ -48,7 +48,7 @@ StereoCamera::StereoCamera(const World& world, const CameraOptions& options, std
 
 void StereoCamera::render(core::TimeNs t_sample_ns, const Eigen::Vector3d& p_BinW, double yaw, core::StereoFrame& frame,
                           StereoTruth* truth) {
-  const PinholeIntrinsics& k = rig_.intrinsics();
+  const model::PinholeIntrinsics& k = rig_.intrinsics();
   frame.header.t_sample_ns = t_sample_ns;
   frame.header.seq = seq_++;
   frame.fx = k.fx;
@@ -56,7 +56,7 @@ void StereoCamera::render(core::TimeNs t_sample_ns, const Eigen::Vector3d& p_Bin
   frame.cx = k.cx;
   frame.cy = k.cy;
   frame.baseline_m = rig_.baseline();
-  const CameraPose left = StereoRig::leftPose(p_BinW, yaw);
+  const model::CameraPose left = model::StereoRig::leftPose(p_BinW, yaw);
   frame.R_CtoW = left.R_CtoW;
   frame.p_CinW = left.p_CinW;
   renderView(left, frame.left, truth);
@@ -70,9 +70,9 @@ std::shared_ptr<core::StereoFrame> StereoCamera::render(core::TimeNs t_sample_ns
   return frame;
 }
 
-void StereoCamera::renderView(const CameraPose& pose, core::ImageU8& image, StereoTruth* truth) {
-  const int w = options_.width;
-  const int h = options_.height;
+void StereoCamera::renderView(const model::CameraPose& pose, core::ImageU8& image, StereoTruth* truth) {
+  const int w = options_.geometry.width;
+  const int h = options_.geometry.height;
   if (image.width != w || image.height != h) image = core::ImageU8(w, h);
   float* depth = nullptr;
   float* disparity = nullptr;
@@ -90,14 +90,14 @@ void StereoCamera::renderView(const CameraPose& pose, core::ImageU8& image, Ster
   }
 }
 
-void StereoCamera::traceColumns(const CameraPose& pose) {
-  const PinholeIntrinsics& k = rig_.intrinsics();
+void StereoCamera::traceColumns(const model::CameraPose& pose) {
+  const model::PinholeIntrinsics& k = rig_.intrinsics();
   const Eigen::Vector2d fwd = pose.R_CtoW.col(2).head<2>();
   const Eigen::Vector2d right = pose.R_CtoW.col(0).head<2>();
   const Eigen::Vector2d origin = pose.p_CinW.head<2>();
   const double max_range = world_.diagonal() + 1.0;
   const Texture& wall = textures_.wall;
-  for (int u = 0; u < options_.width; ++u) {
+  for (int u = 0; u < options_.geometry.width; ++u) {
     Column& c = columns_[static_cast<std::size_t>(u)];
     const double xn = (u - k.cx) / k.fx;
     c.h_W = fwd + xn * right;
@@ -122,8 +122,8 @@ void StereoCamera::traceColumns(const CameraPose& pose) {
   }
 }
 
-void StereoCamera::shadeRow(int row, const CameraPose& pose, std::uint8_t* out, float* depth, float* disparity) {
-  const PinholeIntrinsics& k = rig_.intrinsics();
+void StereoCamera::shadeRow(int row, const model::CameraPose& pose, std::uint8_t* out, float* depth, float* disparity) {
+  const model::PinholeIntrinsics& k = rig_.intrinsics();
   const double cam_z = pose.p_CinW.z();
   const double ceiling_z = world_.wallHeight();
   const double yn = (row - k.cy) / k.fy;  // camera y is down: yn > 0 looks at the floor
@@ -143,7 +143,7 @@ void StereoCamera::shadeRow(int row, const CameraPose& pose, std::uint8_t* out, 
   const Eigen::Vector2d origin = pose.p_CinW.head<2>();
   const Texture& wall = textures_.wall;
   const double bf = rig_.baseline() * k.fx;
-  for (int u = 0; u < options_.width; ++u) {
+  for (int u = 0; u < options_.geometry.width; ++u) {
     const Column& c = columns_[static_cast<std::size_t>(u)];
     float v = 0.0F;
     double s = 0.0;
@@ -175,7 +175,7 @@ void StereoCamera::shadeRow(int row, const CameraPose& pose, std::uint8_t* out, 
     }
   }
   if (options_.pixel_noise_sigma > 0.0) addPixelNoise();
-  for (int u = 0; u < options_.width; ++u) out[u] = toU8(row_buffer_[static_cast<std::size_t>(u)]);
+  for (int u = 0; u < options_.geometry.width; ++u) out[u] = toU8(row_buffer_[static_cast<std::size_t>(u)]);
 }
 
 void StereoCamera::addPixelNoise() noexcept {

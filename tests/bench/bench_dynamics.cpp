@@ -6,31 +6,31 @@
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
-#include "aerobat/sim/integrator.hpp"
-#include "aerobat/sim/trim.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/model/integrator.hpp"
+#include "aerobat/model/trim.hpp"
 
 namespace {
 
 using aerobat::core::InputVector;
 using aerobat::core::StateVector;
-namespace sim = aerobat::sim;
+namespace model = aerobat::model;
 
-const sim::AirframeParams& edge540() {
-  static const sim::AirframeParams a = [] {
+const model::AirframeParams& edge540() {
+  static const model::AirframeParams a = [] {
     const char* env = std::getenv("AEROBAT_SOURCE_DIR");
     const std::filesystem::path root =
         env ? std::filesystem::path(env)
             : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-    return sim::loadAirframe(root / "config/airframes/edge540.yaml");
+    return model::loadAirframe(root / "config/airframes/edge540.yaml");
   }();
   return a;
 }
 
 /// A manoeuvring state: trimmed at 6 m/s, then rolled, yawed and pitched at high rates.
 void manoeuvre(StateVector& x, InputVector& u) {
-  const sim::TrimResult t = sim::trimLevelFlight(edge540(), 6.0);
+  const model::TrimResult t = model::trimLevelFlight(edge540(), 6.0);
   x = t.x;
   u = t.u;
   x.segment<3>(aerobat::core::sx::kOmega) << 2.0, -1.0, 0.5;
@@ -40,7 +40,7 @@ void manoeuvre(StateVector& x, InputVector& u) {
 }
 
 void BM_DerivativeDouble(benchmark::State& state) {
-  const sim::FixedWingDynamics dyn(edge540());
+  const model::FixedWingDynamics dyn(edge540());
   StateVector x;
   InputVector u;
   manoeuvre(x, u);
@@ -55,7 +55,7 @@ BENCHMARK(BM_DerivativeDouble);
 
 void BM_JacobianJet20(benchmark::State& state) {
   using Jet = ceres::Jet<double, 20>;
-  const sim::FixedWingDynamics dyn(edge540());
+  const model::FixedWingDynamics dyn(edge540());
   StateVector x;
   InputVector u;
   manoeuvre(x, u);
@@ -72,14 +72,14 @@ void BM_JacobianJet20(benchmark::State& state) {
 BENCHMARK(BM_JacobianJet20);
 
 void BM_Rk4Step(benchmark::State& state) {
-  const sim::FixedWingDynamics dyn(edge540());
+  const model::FixedWingDynamics dyn(edge540());
   const int substeps = static_cast<int>(state.range(0));
   StateVector x;
   InputVector u;
   manoeuvre(x, u);
   for (auto _ : state) {
     benchmark::DoNotOptimize(x);
-    StateVector next = sim::rk4Step(dyn, x, u, 0.01, substeps);
+    StateVector next = model::rk4Step(dyn, x, u, 0.01, substeps);
     benchmark::DoNotOptimize(next);
   }
   state.counters["substeps"] = substeps;
@@ -88,7 +88,7 @@ BENCHMARK(BM_Rk4Step)->Arg(1)->Arg(4);
 
 void BM_TrimLevelFlight(benchmark::State& state) {
   for (auto _ : state) {
-    sim::TrimResult t = sim::trimLevelFlight(edge540(), 6.0);
+    model::TrimResult t = model::trimLevelFlight(edge540(), 6.0);
     benchmark::DoNotOptimize(t);
   }
 }

@@ -19,27 +19,27 @@
 
 #include "aerobat/control/tvlqr.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/integrator.hpp"
+#include "aerobat/model/linearization.hpp"
+#include "aerobat/model/trim.hpp"
 #include "aerobat/planning/direct_transcription.hpp"
-#include "aerobat/planning/linearization.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/integrator.hpp"
-#include "aerobat/sim/trim.hpp"
 
 namespace {
 
 namespace pl = aerobat::planning;
 namespace core = aerobat::core;
-namespace sim = aerobat::sim;
+namespace model = aerobat::model;
 namespace mapping = aerobat::mapping;
 namespace control = aerobat::control;
 using Clock = std::chrono::steady_clock;
 
-sim::AirframeParams edge540() {
+model::AirframeParams edge540() {
   const char* env = std::getenv("AEROBAT_SOURCE_DIR");
   const std::filesystem::path root =
       env ? std::filesystem::path(env) : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-  return sim::loadAirframe(root / "config/airframes/edge540.yaml");
+  return model::loadAirframe(root / "config/airframes/edge540.yaml");
 }
 
 /// 20 m × 15 m at 0.1 m: an L corridor 3 m wide (legs x ∈ [1, 16], y ∈ [1, 4] and
@@ -73,7 +73,7 @@ struct Cycle {
 
 /// Flights recorded once: plan every 0.2 s, fly the policy at 100 Hz until 1 m from the goal.
 struct Recording {
-  sim::AirframeParams airframe = edge540();
+  model::AirframeParams airframe = edge540();
   std::shared_ptr<const mapping::MapSnapshot> map =
       mapping::MapSnapshot::build(lCorridor(), mapping::UnknownPolicy::kOccupied, 0, 1);
   Eigen::Vector3d goal{14.5, 12.5, 1.5};
@@ -82,8 +82,8 @@ struct Recording {
   std::size_t corner = 0;     ///< a cycle turning the corner
 
   Recording() {
-    const sim::FixedWingDynamics dyn(airframe);
-    const sim::TrimResult trim = sim::trimLevelFlight(airframe, 6.0);
+    const model::FixedWingDynamics dyn(airframe);
+    const model::TrimResult trim = model::trimLevelFlight(airframe, 6.0);
     control::InputLimits limits;
     limits.u_min << -airframe.limits.surface_rate_max_rad_s, airframe.limits.throttle_min;
     limits.u_max << airframe.limits.surface_rate_max_rad_s, airframe.limits.throttle_max;
@@ -110,7 +110,7 @@ struct Recording {
         if (seed == 1 && corner == 0 && x.y() > 3.6) corner = cycles.size();
         cycles.push_back(std::move(cy));
         for (int k = 0; k < 20 && last; ++k) {
-          x = sim::rk4Step(dyn, x, last->policy.evaluate(t, x, limits), 0.01, 4);
+          x = model::rk4Step(dyn, x, last->policy.evaluate(t, x, limits), 0.01, 4);
           t += 10 * core::kNsPerMs;
         }
       }
@@ -182,7 +182,7 @@ void BM_Transcription(benchmark::State& state, Which which, pl::TranscriptionLin
   const core::Trajectory* previous = warm && rec.cycles[i].previous ? &rec.cycles[i].previous->trajectory : nullptr;
   pl::NmpcOptions o = benchOptions();
   o.transcription.linear_solver = solver;
-  const sim::FixedWingDynamics dyn(rec.airframe);
+  const model::FixedWingDynamics dyn(rec.airframe);
   pl::DirectTranscription dt(dyn, o.transcription);
   Latencies lat;
   int iterations = 0;
@@ -227,9 +227,9 @@ BENCHMARK(BM_TranscriptionCornerDenseQr)->ArgName("warm")->Arg(0)->Unit(benchmar
 void BM_TvlqrGains(benchmark::State& state) {
   const Recording& rec = recording();
   const core::Trajectory& traj = rec.cycles[rec.corner].result.trajectory;
-  const sim::FixedWingDynamics dyn(rec.airframe);
+  const model::FixedWingDynamics dyn(rec.airframe);
   const control::TvlqrSolver solver(control::TvlqrOptions{});
-  const control::Linearization lin = pl::makeLinearization(dyn);
+  const control::Linearization lin = model::makeLinearization(dyn);
   Latencies lat;
   for (auto _ : state) {
     lat.start();

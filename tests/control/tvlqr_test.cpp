@@ -8,25 +8,25 @@
 #include <gtest/gtest.h>
 
 #include "aerobat/control/lqr.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
-#include "aerobat/sim/integrator.hpp"
-#include "aerobat/sim/trim.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/model/integrator.hpp"
+#include "aerobat/model/trim.hpp"
 
 namespace aerobat::control {
 namespace {
 
 namespace sx = core::sx;
 
-sim::AirframeParams edge540() {
+model::AirframeParams edge540() {
   const char* env = std::getenv("AEROBAT_SOURCE_DIR");
   const std::filesystem::path root =
       env ? std::filesystem::path(env) : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-  return sim::loadAirframe(root / "config/airframes/edge540.yaml");
+  return model::loadAirframe(root / "config/airframes/edge540.yaml");
 }
 
-/// A, B by autodiff (control stays free of planning; this is what planning::linearize does).
-Linearization jetLinearization(const sim::FixedWingDynamics& dyn) {
+/// A, B by autodiff (control stays free of planning; this is what model::linearize does).
+Linearization jetLinearization(const model::FixedWingDynamics& dyn) {
   return [&dyn](const core::StateVector& x, const core::InputVector& u, StateMatrix& A, InputMatrix& B) {
     using Jet = ceres::Jet<double, 20>;
     core::StateVec<Jet> xj;
@@ -42,7 +42,7 @@ Linearization jetLinearization(const sim::FixedWingDynamics& dyn) {
 }
 
 /// Level trim flight along +x for `duration_s`, knots every 0.1 s.
-core::Trajectory trimTrajectory(const sim::FixedWingDynamics& dyn, const sim::TrimResult& trim, double duration_s) {
+core::Trajectory trimTrajectory(const model::FixedWingDynamics& dyn, const model::TrimResult& trim, double duration_s) {
   core::Trajectory t;
   t.t_start_ns = 5 * core::kNsPerSec;
   t.h_s = 0.1;
@@ -59,9 +59,9 @@ core::Trajectory trimTrajectory(const sim::FixedWingDynamics& dyn, const sim::Tr
 
 class TvlqrTest : public ::testing::Test {
  protected:
-  sim::AirframeParams airframe_ = edge540();
-  sim::FixedWingDynamics dyn_{airframe_};
-  sim::TrimResult trim_ = sim::trimLevelFlight(airframe_, 6.0);
+  model::AirframeParams airframe_ = edge540();
+  model::FixedWingDynamics dyn_{airframe_};
+  model::TrimResult trim_ = model::trimLevelFlight(airframe_, 6.0);
   TvlqrOptions options_;  // thesis weights
 };
 
@@ -133,7 +133,7 @@ TEST_F(TvlqrTest, ClosedLoopTrackingOfAPerturbedTrimFlightConverges) {
   double worst_position = 0.0;
   for (int k = 0; k < 300; ++k) {
     const core::InputVector u = res.policy.evaluate(t, x, limits);
-    x = sim::rk4Step(dyn_, x, u, dt, 4);
+    x = model::rk4Step(dyn_, x, u, dt, 4);
     t += core::secondsToNs(dt);
     worst_position = std::max(worst_position, error(t)[0]);
   }

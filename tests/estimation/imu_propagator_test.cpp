@@ -9,11 +9,11 @@
 #include "aerobat/core/rotation.hpp"
 #include "aerobat/estimation/s_ukf_lg.hpp"
 #include "aerobat/estimation/state_helper.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/model/integrator.hpp"
+#include "aerobat/model/trim.hpp"
 #include "aerobat/sim/imu_model.hpp"
-#include "aerobat/sim/integrator.hpp"
-#include "aerobat/sim/trim.hpp"
 #include "flight_fixture.hpp"
 
 namespace aerobat::estimation {
@@ -32,9 +32,9 @@ Eigen::Matrix<double, err::kImuDim, 1> invariantError(const ImuState& a, const I
 TEST(ImuPropagator, MatchesFixedWingDynamicsWithPerfectImu) {
   // Fly the flat-plate model (RK4, as the sim task does) from a trim with smooth control
   // inputs, and feed its exact specific force and body rate to the filter at 100 Hz.
-  const sim::AirframeParams params = sim::loadAirframe(testing::sourcePath("config/airframes/edge540.yaml"));
-  const sim::FixedWingDynamics dynamics(params);
-  const sim::TrimResult trim = sim::trimLevelFlight(params, 8.0);
+  const model::AirframeParams params = model::loadAirframe(testing::sourcePath("config/airframes/edge540.yaml"));
+  const model::FixedWingDynamics dynamics(params);
+  const model::TrimResult trim = model::trimLevelFlight(params, 8.0);
   ASSERT_TRUE(trim.success) << trim.message;
   core::StateVector x = trim.stateAt(Eigen::Vector3d(0.0, 0.0, 2.0), 0.3);
   core::InputVector u = trim.u;
@@ -46,7 +46,7 @@ TEST(ImuPropagator, MatchesFixedWingDynamicsWithPerfectImu) {
   double max_rate = 0.0;
   for (int k = 1; k <= 400; ++k) {  // 4 s
     const double t = k * dt;
-    x = sim::rk4Step(dynamics, x, u, dt, 4);
+    x = model::rk4Step(dynamics, x, u, dt, 4);
     core::ImuSample imu;
     imu.header.t_sample_ns = core::secondsToNs(t);
     imu.accel_B = dynamics.specificForce_B(x, u);  // the input held over the last interval
@@ -58,7 +58,7 @@ TEST(ImuPropagator, MatchesFixedWingDynamicsWithPerfectImu) {
     next[0] = 0.6 * std::sin(2.0 * testing::kTwoPi * 0.4 * t);
     next[1] = 0.3 * std::sin(testing::kTwoPi * 0.7 * t);
     next[2] = 0.2 * std::sin(testing::kTwoPi * 0.5 * t);
-    u = sim::clampInput(params, next);
+    u = model::clampInput(params, next);
   }
   ASSERT_GT(max_rate, 0.5) << "the manoeuvre should rotate the aircraft noticeably";
   const NavState truth = navStateFrom(x, core::secondsToNs(4.0));

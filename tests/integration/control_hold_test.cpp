@@ -10,8 +10,8 @@
 #include "aerobat/apps/control_task.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/core/rotation.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
-#include "aerobat/sim/integrator.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/model/integrator.hpp"
 #include "integration_support.hpp"
 
 namespace aerobat::apps {
@@ -30,7 +30,7 @@ struct HoldResult {
 /// Fly `seconds` at 100 Hz on the hold alone, from trim with the given entry perturbation.
 template <typename CommandFn>
 HoldResult flyHold(const Mission& m, double yaw, const core::StateVector& perturbation, double seconds, CommandFn command) {
-  const sim::FixedWingDynamics dynamics(m.airframe);
+  const model::FixedWingDynamics dynamics(m.airframe);
   core::StateVector x = m.trim.x;
   x.segment<3>(core::sx::kPos) = Eigen::Vector3d(5.0, -3.0, 1.5);
   x[core::sx::kEuler + 2] = yaw;
@@ -39,7 +39,7 @@ HoldResult flyHold(const Mission& m, double yaw, const core::StateVector& pertur
   const core::TimeNs dt = core::secondsToNs(0.01);
   for (core::TimeNs t = 0; t < core::secondsToNs(seconds); t += dt) {
     const core::InputVector u = command(t, x_line, x);
-    x = sim::enforceStateLimits(m.airframe, sim::rk4Step(dynamics, x, sim::clampInput(m.airframe, u), 0.01, 4));
+    x = model::enforceStateLimits(m.airframe, model::rk4Step(dynamics, x, model::clampInput(m.airframe, u), 0.01, 4));
   }
   HoldResult r;
   const Eigen::Vector3d d = x.segment<3>(core::sx::kPos) - x_line.segment<3>(core::sx::kPos);

@@ -9,8 +9,8 @@
 
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/model/integrator.hpp"
 #include "aerobat/planning/known_space.hpp"
-#include "aerobat/sim/integrator.hpp"
 
 namespace aerobat::planning {
 namespace {
@@ -19,11 +19,11 @@ using mapping::CellState;
 using mapping::OccupancyGrid2D;
 namespace sx = core::sx;
 
-sim::AirframeParams edge540() {
+model::AirframeParams edge540() {
   const char* env = std::getenv("AEROBAT_SOURCE_DIR");
   const std::filesystem::path root =
       env ? std::filesystem::path(env) : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-  return sim::loadAirframe(root / "config/airframes/edge540.yaml");
+  return model::loadAirframe(root / "config/airframes/edge540.yaml");
 }
 
 /// 20 m × 15 m at 0.1 m, all wall except an L corridor 3 m wide: a horizontal leg
@@ -51,10 +51,10 @@ NmpcOptions deterministicOptions() {
 
 class NmpcPlannerTest : public ::testing::Test {
  protected:
-  sim::AirframeParams airframe_ = edge540();
+  model::AirframeParams airframe_ = edge540();
   std::shared_ptr<const mapping::MapSnapshot> map_ =
       mapping::MapSnapshot::build(lCorridor(), mapping::UnknownPolicy::kOccupied, 0, 1);
-  sim::TrimResult trim_ = sim::trimLevelFlight(airframe_, 6.0);
+  model::TrimResult trim_ = model::trimLevelFlight(airframe_, 6.0);
   Eigen::Vector3d goal_{14.5, 12.5, 1.5};
 
   PlanRequest request(const Eigen::Vector3d& p, double yaw, core::TimeNs t_ns = 0) const {
@@ -156,11 +156,11 @@ TEST_F(NmpcPlannerTest, SameSeedAndInputsGiveIdenticalCycles) {
 }
 
 /// Receding-horizon flights through the L corridor to within 1 m of the goal (6 RRT seeds):
-/// plan every 0.2 s, fly the policy at 100 Hz (sim::rk4Step). A second planner with warm
+/// plan every 0.2 s, fly the policy at 100 Hz (model::rk4Step). A second planner with warm
 /// starts off gets the same requests. (In steady straight flight both need 3–4 LM
 /// iterations; warm starts save in the corner and the final approach.)
 TEST_F(NmpcPlannerTest, ClosedLoopFlightTurnsTheCornerAndWarmStartsSaveIterations) {
-  const sim::FixedWingDynamics dyn(airframe_);
+  const model::FixedWingDynamics dyn(airframe_);
   NmpcOptions cold_options = deterministicOptions();
   cold_options.transcription.warm_start = false;
   control::InputLimits limits;
@@ -192,7 +192,7 @@ TEST_F(NmpcPlannerTest, ClosedLoopFlightTurnsTheCornerAndWarmStartsSaveIteration
       if (pw.feasible) last = std::move(pw);
       ASSERT_TRUE(last.feasible) << "no plan to fly in cycle " << cycle;
       for (int k = 0; k < 20; ++k) {  // 0.2 s at 100 Hz
-        x = sim::rk4Step(dyn, x, last.policy.evaluate(t, x, limits), 0.01, 4);
+        x = model::rk4Step(dyn, x, last.policy.evaluate(t, x, limits), 0.01, 4);
         t += 10 * core::kNsPerMs;
         min_clearance = std::min(min_clearance, map_->distanceField().distance(x.x(), x.y()));
       }

@@ -9,9 +9,9 @@
 
 #include "aerobat/core/config.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/integrator.hpp"
-#include "aerobat/sim/trim.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/integrator.hpp"
+#include "aerobat/model/trim.hpp"
 
 namespace aerobat::planning {
 namespace {
@@ -23,11 +23,11 @@ namespace su = core::su;
 
 constexpr double kPi = 3.14159265358979323846;
 
-sim::AirframeParams edge540() {
+model::AirframeParams edge540() {
   const char* env = std::getenv("AEROBAT_SOURCE_DIR");
   const std::filesystem::path root =
       env ? std::filesystem::path(env) : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-  return sim::loadAirframe(root / "config/airframes/edge540.yaml");
+  return model::loadAirframe(root / "config/airframes/edge540.yaml");
 }
 
 /// 40 m × 20 m of free space (the map edge is a wall, ≥ 8 m away from the problems below).
@@ -46,7 +46,7 @@ std::shared_ptr<const mapping::MapSnapshot> wallMap() {
 }
 
 /// HS defects recomputed from the returned knots alone (thesis eq. 4.1–4.2), scaled.
-double maxScaledDefect(const sim::FixedWingDynamics& dyn, const core::Trajectory& t, const StateBox& scale) {
+double maxScaledDefect(const model::FixedWingDynamics& dyn, const core::Trajectory& t, const StateBox& scale) {
   double worst = 0.0;
   for (int k = 0; k < t.intervals(); ++k) {
     const auto i = static_cast<std::size_t>(k);
@@ -61,24 +61,24 @@ double maxScaledDefect(const sim::FixedWingDynamics& dyn, const core::Trajectory
   return worst;
 }
 
-/// The trajectory's inputs (first-order hold) integrated with sim::rk4Step at 1 ms.
-core::StateVector integrate(const sim::FixedWingDynamics& dyn, const core::Trajectory& t) {
+/// The trajectory's inputs (first-order hold) integrated with model::rk4Step at 1 ms.
+core::StateVector integrate(const model::FixedWingDynamics& dyn, const core::Trajectory& t) {
   core::StateVector x = t.x.front();
   const int steps = static_cast<int>(std::lround(t.durationS() / 1e-3));
   const double dt = t.durationS() / steps;
   for (int i = 0; i < steps; ++i) {
     const core::TimeNs tm = t.t_start_ns + core::secondsToNs((i + 0.5) * dt);
-    x = sim::rk4Step(dyn, x, t.inputAt(tm), dt, 1);
+    x = model::rk4Step(dyn, x, t.inputAt(tm), dt, 1);
   }
   return x;
 }
 
 class TranscriptionTest : public ::testing::Test {
  protected:
-  sim::AirframeParams airframe_ = edge540();
-  sim::FixedWingDynamics dyn_{airframe_};
-  sim::TrimResult trim6_ = sim::trimLevelFlight(airframe_, 6.0);
-  sim::TrimResult trim5_ = sim::trimLevelFlight(airframe_, 5.0);
+  model::AirframeParams airframe_ = edge540();
+  model::FixedWingDynamics dyn_{airframe_};
+  model::TrimResult trim6_ = model::trimLevelFlight(airframe_, 6.0);
+  model::TrimResult trim5_ = model::trimLevelFlight(airframe_, 5.0);
   std::shared_ptr<const mapping::MapSnapshot> open_ = openMap();
   TranscriptionOptions options_;  // thesis defaults
 

@@ -108,7 +108,7 @@ TEST_F(CameraTest, IntrinsicsAndHeader) {
 
 TEST_F(CameraTest, DepthMatchesRaycastForEveryPixel) {
   StereoCamera cam(hallway_, options_, 1);
-  const PinholeIntrinsics& k = cam.rig().intrinsics();
+  const model::PinholeIntrinsics& k = cam.rig().intrinsics();
   for (const Pose& pose : hallwayPoses()) {
     SCOPED_TRACE(pose.p.transpose());
     core::StereoFrame f;
@@ -116,7 +116,7 @@ TEST_F(CameraTest, DepthMatchesRaycastForEveryPixel) {
     cam.render(0, pose.p, pose.yaw, f, &truth);
     ASSERT_EQ(truth.depth.width, 320);
     ASSERT_EQ(truth.disparity.height, 240);
-    const CameraPose cp = StereoRig::leftPose(pose.p, pose.yaw);
+    const model::CameraPose cp = model::StereoRig::leftPose(pose.p, pose.yaw);
     const Eigen::Vector3d axis_W = cp.R_CtoW.col(2);
     int bad = 0;
     for (int v = 0; v < k.height; ++v) {
@@ -136,11 +136,11 @@ TEST_F(CameraTest, DepthMatchesRaycastForEveryPixel) {
 
 TEST_F(CameraTest, PointsProjectToTheirPixelInBothCameras) {
   StereoCamera cam(hallway_, options_, 1);
-  const StereoRig& rig = cam.rig();
-  const PinholeIntrinsics& k = rig.intrinsics();
+  const model::StereoRig& rig = cam.rig();
+  const model::PinholeIntrinsics& k = rig.intrinsics();
   for (const Pose& pose : hallwayPoses()) {
-    const CameraPose left = StereoRig::leftPose(pose.p, pose.yaw);
-    const CameraPose right = rig.rightPose(pose.p, pose.yaw);
+    const model::CameraPose left = model::StereoRig::leftPose(pose.p, pose.yaw);
+    const model::CameraPose right = rig.rightPose(pose.p, pose.yaw);
     EXPECT_NEAR((right.p_CinW - left.p_CinW).norm(), 0.12, 1e-15);
     EXPECT_NEAR((right.p_CinW - left.p_CinW).dot(left.R_CtoW.col(0)), 0.12, 1e-15);  // to the right
     for (double u = 3.25; u < k.width; u += 17.5) {
@@ -160,7 +160,7 @@ TEST_F(CameraTest, PointsProjectToTheirPixelInBothCameras) {
     }
   }
   // Behind the camera, and outside the image.
-  const CameraPose left = StereoRig::leftPose({8.0, 9.6, 1.5}, 0.0);
+  const model::CameraPose left = model::StereoRig::leftPose({8.0, 9.6, 1.5}, 0.0);
   EXPECT_FALSE(rig.project(left, {6.0, 9.6, 1.5}).has_value());
   EXPECT_FALSE(rig.project(left, {9.0, 12.0, 1.5}).has_value());
 }
@@ -294,9 +294,9 @@ TEST(CameraOptions, FromConfigValidates) {
   const auto ok = core::ConfigNode::parse("camera: {rate_hz: 100, width: 640, height: 480, baseline_m: 0.2}", "m.yaml");
   const CameraOptions o = CameraOptions::fromConfig(ok.child("camera"));
   EXPECT_EQ(o.rate_hz, 100.0);
-  EXPECT_EQ(o.width, 640);
-  EXPECT_EQ(o.baseline_m, 0.2);
-  EXPECT_EQ(o.hfov_rad, 1.5);
+  EXPECT_EQ(o.geometry.width, 640);
+  EXPECT_EQ(o.geometry.baseline_m, 0.2);
+  EXPECT_EQ(o.geometry.hfov_rad, 1.5);
   EXPECT_NE(o.describe().find("640x480"), std::string::npos);
   const auto bad = core::ConfigNode::parse("camera: {width: 8}", "m.yaml");
   try {

@@ -36,7 +36,7 @@ TEST(LandmarkCamera, ProjectsVisibleAndDropsHiddenLandmarks) {
       {1.0, -0.25, 1.5},  // 5: pillar face x = 1.0, hidden behind the pillar from x = 3
   });
   LandmarkCamera cam(world, noiseless(), 1);
-  const PinholeIntrinsics& k = cam.rig().intrinsics();
+  const model::PinholeIntrinsics& k = cam.rig().intrinsics();
   LandmarkFrame f;
   cam.observe(77, {3.0, 1.0, 1.5}, 0.0, f);
   EXPECT_EQ(f.header.t_sample_ns, 77);
@@ -68,7 +68,7 @@ TEST(LandmarkCamera, PixelNoiseHasTheConfiguredSigma) {
   CameraOptions o;
   o.landmark_noise_sigma = 0.7;
   LandmarkCamera cam(world, o, 3);
-  const PinholeIntrinsics& k = cam.rig().intrinsics();
+  const model::PinholeIntrinsics& k = cam.rig().intrinsics();
   const int n = 20000;
   double s = 0, s2 = 0;
   LandmarkFrame f;
@@ -96,7 +96,7 @@ TEST(LandmarkCamera, AgreesWithTheRenderedDepthInTheHallway) {
     core::StereoFrame frame;
     StereoTruth truth;
     cam.render(0, p, yaw, frame, &truth);
-    const CameraPose left = StereoRig::leftPose(p, yaw);
+    const model::CameraPose left = model::StereoRig::leftPose(p, yaw);
     for (std::size_t id = 0; id < world.landmarks().size(); ++id) {
       const Eigen::Vector3d& q = world.landmarks()[id];
       const auto uv = lm.rig().project(left, q);

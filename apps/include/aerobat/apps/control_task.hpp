@@ -33,7 +33,7 @@ class ControlTask final : public middleware::Task {
   void commit(core::TimeNs t_visible_ns) override;
 
   /// Fallback hold: surfaces servo to trim deflections, trim throttle (public for tests).
-  [[nodiscard]] static core::InputVector holdCommand(const sim::TrimResult& trim, const core::StateVector& x,
+  [[nodiscard]] static core::InputVector holdCommand(const model::TrimResult& trim, const core::StateVector& x,
                                                      const control::InputLimits& limits);
 
   /// The LQR hold's command at `t_ns` for a hold that began at `t_hold_ns` in state `x_hold`

@@ -15,13 +15,13 @@
 #include <Eigen/Core>
 
 #include "aerobat/control/tvlqr_policy.hpp"
-#include "aerobat/mapping/mapping_options.hpp"
 #include "aerobat/estimation/estimator_options.hpp"
+#include "aerobat/mapping/mapping_options.hpp"
 #include "aerobat/middleware/task_config.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/trim.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
-#include "aerobat/sim/airframe.hpp"
 #include "aerobat/sim/sensor_options.hpp"
-#include "aerobat/sim/trim.hpp"
 #include "aerobat/sim/world.hpp"
 
 namespace aerobat::apps {
@@ -91,8 +91,8 @@ struct Mission {
 
   // Resolved at load time.
   std::shared_ptr<const sim::World> world;
-  sim::AirframeParams airframe;
-  sim::TrimResult trim;  ///< level flight at start.speed_mps
+  model::AirframeParams airframe;
+  model::TrimResult trim;  ///< level flight at start.speed_mps
   control::InputLimits input_limits;  ///< the airframe's surface-rate and throttle limits
 
   [[nodiscard]] const middleware::TaskConfig& task(const std::string& name) const { return tasks.at(name); }

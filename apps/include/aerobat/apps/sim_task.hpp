@@ -14,7 +14,7 @@
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/core/random.hpp"
 #include "aerobat/middleware/task.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
 #include "aerobat/sim/imu_model.hpp"
 #include "aerobat/sim/lidar_model.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
@@ -50,7 +50,7 @@ class SimTask final : public middleware::Task {
   const Mission& mission_;
   Channels& ch_;
   std::function<void()> request_stop_;
-  sim::FixedWingDynamics dynamics_;
+  model::FixedWingDynamics dynamics_;
   sim::ImuModel imu_;
   sim::LidarModel lidar_;
   std::unique_ptr<sim::StereoCamera> camera_;  ///< only when a consumer needs frames

@@ -8,7 +8,8 @@
 /// state error wraps the Euler angles, the linearisation does not need to know).
 ///
 /// The linearisation is a callable so that control stays free of the dynamics model: planning
-/// passes one built on sim::FixedWingDynamics (planning/linearization.hpp).
+/// passes one built on model::FixedWingDynamics (model/linearization.hpp), whose matrix types
+/// are the same Eigen types as StateMatrix / InputMatrix here.
 
 #include <cstdint>
 #include <functional>

@@ -49,8 +49,8 @@
 #include "aerobat/core/trajectory.hpp"
 #include "aerobat/core/vehicle_state.hpp"
 #include "aerobat/mapping/distance_field.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
 #include "aerobat/planning/transcription_options.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
 
 namespace aerobat::planning {
 
@@ -91,7 +91,7 @@ struct TranscriptionResult {
 /// scratch memory, sized by options.knots), called from that task's thread only.
 class DirectTranscription {
  public:
-  DirectTranscription(const sim::FixedWingDynamics& dynamics, const TranscriptionOptions& options);
+  DirectTranscription(const model::FixedWingDynamics& dynamics, const TranscriptionOptions& options);
   ~DirectTranscription();
   DirectTranscription(const DirectTranscription&) = delete;
   DirectTranscription& operator=(const DirectTranscription&) = delete;

@@ -68,6 +68,9 @@
 #include "aerobat/core/time.hpp"
 #include "aerobat/core/trajectory.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/model/trim.hpp"
 #include "aerobat/planning/direct_transcription.hpp"
 #include "aerobat/planning/frontier_choice.hpp"
 #include "aerobat/planning/g2cbs_smoother.hpp"
@@ -78,9 +81,6 @@
 #include "aerobat/planning/rrt_planner.hpp"
 #include "aerobat/planning/start_state.hpp"
 #include "aerobat/planning/transcription_options.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
-#include "aerobat/sim/trim.hpp"
 
 namespace aerobat::planning {
 
@@ -184,7 +184,7 @@ class NmpcPlanner {
  public:
   /// Tabulates level trims over the airframe's speed range (a few Ceres solves). `seed` is the
   /// run seed (the RRT draws its own stream from it). Throws core::ConfigError for bad options.
-  NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions& options, std::uint64_t seed);
+  NmpcPlanner(const model::AirframeParams& airframe, const NmpcOptions& options, std::uint64_t seed);
   ~NmpcPlanner();
   NmpcPlanner(const NmpcPlanner&) = delete;
   NmpcPlanner& operator=(const NmpcPlanner&) = delete;
@@ -193,14 +193,14 @@ class NmpcPlanner {
   [[nodiscard]] PlanResult plan(const PlanRequest& request);
 
   [[nodiscard]] const NmpcOptions& options() const noexcept { return options_; }
-  [[nodiscard]] const sim::FixedWingDynamics& dynamics() const noexcept { return dynamics_; }
+  [[nodiscard]] const model::FixedWingDynamics& dynamics() const noexcept { return dynamics_; }
   /// The horizon state for a horizon point (public for tests and tools).
   [[nodiscard]] core::StateVector horizonState(const HorizonPoint& horizon, const core::StateVector& start,
                                                const mapping::DistanceField2D* field) const;
 
  private:
   /// Level trim at `speed_mps`, interpolated in the table (clamped to its range).
-  [[nodiscard]] sim::TrimResult trimAt(double speed_mps) const;
+  [[nodiscard]] model::TrimResult trimAt(double speed_mps) const;
   /// Step 2: res.rrt_path (reused or grown) and res.rrt_status; the failure, or empty.
   [[nodiscard]] std::string findPath(const PlanRequest& request, PlanResult& res);
   /// Steps 3–4: the timed smoothed path; fills res.smoothed_samples, horizon and x_final.
@@ -217,13 +217,13 @@ class NmpcPlanner {
                                   const mapping::DistanceField2D& field) const;
 
   NmpcOptions options_;
-  sim::FixedWingDynamics dynamics_;
+  model::FixedWingDynamics dynamics_;
   RrtPlanner rrt_;
   G2cbsSmoother smoother_;
   std::unique_ptr<HorizonSelector> horizon_;
   DirectTranscription transcription_;
   control::TvlqrSolver tvlqr_;
-  std::vector<sim::TrimResult> trims_;  ///< ascending speed
+  std::vector<model::TrimResult> trims_;  ///< ascending speed
   FrontierChooser chooser_;
   std::uint64_t seq_ = 0;
 };

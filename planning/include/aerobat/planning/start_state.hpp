@@ -11,7 +11,7 @@
 #include "aerobat/control/tvlqr_policy.hpp"
 #include "aerobat/core/time.hpp"
 #include "aerobat/core/vehicle_state.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
 
 namespace aerobat::planning {
 
@@ -23,9 +23,9 @@ struct CommandModel {
   double control_period_s = 0.01;                            ///< policy re-evaluated this often
 };
 
-/// x(t_now + latency) from x_now by RK4 (sim::rk4Step, 2 sub-steps per control period, input
+/// x(t_now + latency) from x_now by RK4 (model::rk4Step, 2 sub-steps per control period, input
 /// held over each period like the control task's zero-order hold). latency_s ≤ 0 returns x_now.
-[[nodiscard]] core::StateVector predictStartState(const sim::FixedWingDynamics& dynamics,
+[[nodiscard]] core::StateVector predictStartState(const model::FixedWingDynamics& dynamics,
                                                   const core::StateVector& x_now, core::TimeNs t_now_ns,
                                                   double latency_s, const CommandModel& command);
 

@@ -15,7 +15,7 @@
 
 #include "aerobat/core/random.hpp"
 #include "aerobat/core/sensor_data.hpp"
-#include "aerobat/sim/camera_rig.hpp"
+#include "aerobat/model/camera_rig.hpp"
 #include "aerobat/sim/sensor_options.hpp"
 #include "aerobat/sim/world.hpp"
 
@@ -60,12 +60,12 @@ class LandmarkCamera {
   /// Is landmark p_W visible from a camera centre (not occluded)?
   [[nodiscard]] bool lineOfSight(const Eigen::Vector3d& p_CinW, const Eigen::Vector3d& p_W) const noexcept;
 
-  [[nodiscard]] const StereoRig& rig() const noexcept { return rig_; }
+  [[nodiscard]] const model::StereoRig& rig() const noexcept { return rig_; }
 
  private:
   const World& world_;
   CameraOptions options_;
-  StereoRig rig_;
+  model::StereoRig rig_;
   core::Rng rng_;
   std::uint64_t seq_ = 0;
 };

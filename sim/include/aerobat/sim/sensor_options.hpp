@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "aerobat/core/config.hpp"
+#include "aerobat/model/camera_geometry.hpp"
 
 namespace aerobat::sim {
 
@@ -44,14 +45,11 @@ struct LidarOptions {
   [[nodiscard]] std::string describe() const;
 };
 
-/// Rectified stereo pinhole pair on a roll/pitch gimbal (thesis §5.2.2: 320x240, hfov 1.5 rad,
-/// 30 Hz, no distortion).
+/// Rectified stereo pinhole pair on a roll/pitch gimbal (thesis §5.2.2: 30 Hz); its geometry
+/// (320x240, hfov 1.5 rad, no distortion) is the model's, shared with the estimator and mapping.
 struct CameraOptions {
   double rate_hz = 30.0;
-  int width = 320;
-  int height = 240;
-  double hfov_rad = 1.5;
-  double baseline_m = 0.12;
+  model::CameraGeometry geometry;     ///< width, height, hfov_rad, baseline_m
   double pixel_noise_sigma = 0.0;     ///< grey levels, Gaussian, added to rendered images
   double landmark_noise_sigma = 0.5;  ///< px, Gaussian, on landmark-camera measurements
 

@@ -18,7 +18,7 @@
 
 #include "aerobat/core/random.hpp"
 #include "aerobat/core/sensor_data.hpp"
-#include "aerobat/sim/camera_rig.hpp"
+#include "aerobat/model/camera_rig.hpp"
 #include "aerobat/sim/sensor_options.hpp"
 #include "aerobat/sim/texture.hpp"
 #include "aerobat/sim/world.hpp"
@@ -63,7 +63,7 @@ class StereoCamera {
   [[nodiscard]] std::shared_ptr<core::StereoFrame> render(core::TimeNs t_sample_ns, const Eigen::Vector3d& p_BinW,
                                                           double yaw, StereoTruth* truth = nullptr);
 
-  [[nodiscard]] const StereoRig& rig() const noexcept { return rig_; }
+  [[nodiscard]] const model::StereoRig& rig() const noexcept { return rig_; }
   [[nodiscard]] const CameraOptions& options() const noexcept { return options_; }
 
  private:
@@ -81,14 +81,14 @@ class StereoCamera {
     int level = 0;
     float shade = 1.0F;
   };
-  void renderView(const CameraPose& pose, core::ImageU8& image, StereoTruth* truth);
-  void traceColumns(const CameraPose& pose);
-  void shadeRow(int row, const CameraPose& pose, std::uint8_t* out, float* depth, float* disparity);
+  void renderView(const model::CameraPose& pose, core::ImageU8& image, StereoTruth* truth);
+  void traceColumns(const model::CameraPose& pose);
+  void shadeRow(int row, const model::CameraPose& pose, std::uint8_t* out, float* depth, float* disparity);
   void addPixelNoise() noexcept;
 
   const World& world_;
   CameraOptions options_;
-  StereoRig rig_;
+  model::StereoRig rig_;
   SurfaceTextures textures_;
   core::Rng rng_;
   std::vector<float> noise_table_;  ///< unit-variance Gaussian samples, indexed by random bits

@@ -1,4 +1,4 @@
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -9,10 +9,10 @@
 
 #include "aerobat/core/random.hpp"
 #include "aerobat/core/rotation.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/integrator.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/integrator.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 namespace {
 
 using core::InputVector;
@@ -476,4 +476,4 @@ TEST(Integrator, Rk4IsFourthOrder) {
 }
 
 }  // namespace
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

@@ -1,4 +1,4 @@
-#include "aerobat/sim/airframe.hpp"
+#include "aerobat/model/airframe.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -12,7 +12,7 @@
 
 #include "aerobat/core/config.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 namespace {
 
 std::filesystem::path sourceDir() {
@@ -187,4 +187,4 @@ TEST(Airframe, ValidateCatchesParametersBuiltInCode) {
 }
 
 }  // namespace
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

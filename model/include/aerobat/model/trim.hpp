@@ -16,9 +16,9 @@
 #include <Eigen/Core>
 
 #include "aerobat/core/vehicle_state.hpp"
-#include "aerobat/sim/airframe.hpp"
+#include "aerobat/model/airframe.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 
 /// Outcome of trimLevelFlight. On failure `message` says why and the numbers are the best
 /// attempt (not a trim).
@@ -48,4 +48,4 @@ struct TrimResult {
 /// Human-readable multi-line report of a trim (for the `aerobat trim` command).
 [[nodiscard]] std::string formatTrim(const TrimResult& trim);
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

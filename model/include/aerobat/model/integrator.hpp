@@ -15,10 +15,10 @@
 #include <Eigen/Core>
 
 #include "aerobat/core/vehicle_state.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 
 /// The input with surface rates and throttle inside the airframe's limits.
 [[nodiscard]] core::InputVector clampInput(const AirframeParams& params, const core::InputVector& u);
@@ -36,4 +36,4 @@ namespace aerobat::sim {
                                         const core::InputVector& u, double dt_s, int substeps = 1,
                                         const Eigen::Vector3d& wind_W = Eigen::Vector3d::Zero());
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

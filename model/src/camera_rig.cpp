@@ -1,17 +1,17 @@
-#include "aerobat/sim/camera_rig.hpp"
+#include "aerobat/model/camera_rig.hpp"
 
 #include <cmath>
 
-namespace aerobat::sim {
+namespace aerobat::model {
 
-PinholeIntrinsics PinholeIntrinsics::fromOptions(const CameraOptions& options) noexcept {
+PinholeIntrinsics PinholeIntrinsics::fromGeometry(const CameraGeometry& geometry) noexcept {
   PinholeIntrinsics k;
-  k.width = options.width;
-  k.height = options.height;
-  k.fx = 0.5 * options.width / std::tan(0.5 * options.hfov_rad);
+  k.width = geometry.width;
+  k.height = geometry.height;
+  k.fx = 0.5 * geometry.width / std::tan(0.5 * geometry.hfov_rad);
   k.fy = k.fx;
-  k.cx = 0.5 * (options.width - 1);
-  k.cy = 0.5 * (options.height - 1);
+  k.cx = 0.5 * (geometry.width - 1);
+  k.cy = 0.5 * (geometry.height - 1);
   return k;
 }
 
@@ -25,6 +25,10 @@ CameraPose StereoRig::leftPose(const Eigen::Vector3d& p_BinW, double yaw) noexce
       0.0, -1.0, 0.0;
   pose.p_CinW = p_BinW;
   return pose;
+}
+
+CameraPose StereoRig::leftPoseOfBody(const Eigen::Matrix3d& R_BtoW, const Eigen::Vector3d& p_BinW) noexcept {
+  return leftPose(p_BinW, std::atan2(R_BtoW(1, 0), R_BtoW(0, 0)));
 }
 
 CameraPose StereoRig::rightPose(const Eigen::Vector3d& p_BinW, double yaw) const noexcept {
@@ -42,4 +46,4 @@ std::optional<Eigen::Vector2d> StereoRig::project(const CameraPose& pose, const 
   return uv;
 }
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

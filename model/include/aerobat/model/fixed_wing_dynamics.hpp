@@ -27,10 +27,10 @@
 
 #include "aerobat/core/rotation.hpp"
 #include "aerobat/core/vehicle_state.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/flat_plate_surface.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/flat_plate_surface.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 
 /// Non-gravity forces and the moment about the centre of mass, body frame.
 template <typename T>
@@ -178,4 +178,4 @@ class FixedWingDynamics {
   double inv_mass_;
 };
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

@@ -1,4 +1,4 @@
-#include "aerobat/sim/trim.hpp"
+#include "aerobat/model/trim.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -9,11 +9,11 @@
 #include <Eigen/Eigenvalues>
 
 #include "aerobat/core/rotation.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
-#include "aerobat/sim/integrator.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/model/integrator.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 namespace {
 
 namespace sx = core::sx;
@@ -144,4 +144,4 @@ TEST(Trim, FormatNamesTheTrimValues) {
 }
 
 }  // namespace
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

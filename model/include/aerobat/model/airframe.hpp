@@ -18,9 +18,9 @@
 #include <Eigen/Core>
 
 #include "aerobat/core/config.hpp"
-#include "aerobat/sim/flat_plate_surface.hpp"
+#include "aerobat/model/flat_plate_surface.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 
 inline constexpr double kGravity_mps2 = 9.81;  ///< DESIGN.md §3: gravity (0, 0, -9.81) in W
 
@@ -74,4 +74,4 @@ struct AirframeParams {
 /// Load an airframe YAML file, validate it and reject unknown keys.
 AirframeParams loadAirframe(const std::filesystem::path& path);
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

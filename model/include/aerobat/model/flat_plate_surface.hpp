@@ -25,7 +25,7 @@
 
 #include "aerobat/core/rotation.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 
 /// Which state deflection drives a surface (index into delta = [d_a, d_e, d_r]).
 enum class DeflectionChannel : int { kNone = -1, kAileron = 0, kElevator = 1, kRudder = 2 };
@@ -130,4 +130,4 @@ PlateWrench<T> plateWrench(const FlatPlateSurface& s, double rho, const core::Ve
   return w;
 }
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

@@ -1,4 +1,4 @@
-#include "aerobat/sim/integrator.hpp"
+#include "aerobat/model/integrator.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -6,7 +6,7 @@
 
 #include "aerobat/core/rotation.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 
 using core::InputVector;
 using core::StateVector;
@@ -70,4 +70,4 @@ StateVector rk4Step(const FixedWingDynamics& dynamics, const StateVector& x, con
   return s;
 }
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

@@ -1,28 +1,28 @@
-#include "aerobat/planning/linearization.hpp"
+#include "aerobat/model/linearization.hpp"
 
 #include <cstdlib>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/trim.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/trim.hpp"
 
-namespace aerobat::planning {
+namespace aerobat::model {
 namespace {
 
 namespace sx = core::sx;
 
-sim::AirframeParams edge540() {
+model::AirframeParams edge540() {
   const char* env = std::getenv("AEROBAT_SOURCE_DIR");
   const std::filesystem::path root =
       env ? std::filesystem::path(env) : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-  return sim::loadAirframe(root / "config/airframes/edge540.yaml");
+  return model::loadAirframe(root / "config/airframes/edge540.yaml");
 }
 
 /// Central differences of f with a step scaled to each variable.
-void finiteDifferences(const sim::FixedWingDynamics& dyn, const core::StateVector& x, const core::InputVector& u,
-                       control::StateMatrix& A, control::InputMatrix& B) {
+void finiteDifferences(const model::FixedWingDynamics& dyn, const core::StateVector& x, const core::InputVector& u,
+                       StateMatrix& A, InputMatrix& B) {
   for (int i = 0; i < core::kStateDim; ++i) {
     const double e = 1e-6 * std::max(1.0, std::abs(x[i]));
     core::StateVector xp = x, xm = x;
@@ -39,10 +39,10 @@ void finiteDifferences(const sim::FixedWingDynamics& dyn, const core::StateVecto
   }
 }
 
-void expectMatchesFiniteDifferences(const sim::FixedWingDynamics& dyn, const core::StateVector& x,
+void expectMatchesFiniteDifferences(const model::FixedWingDynamics& dyn, const core::StateVector& x,
                                     const core::InputVector& u) {
-  control::StateMatrix A, A_fd;
-  control::InputMatrix B, B_fd;
+  StateMatrix A, A_fd;
+  InputMatrix B, B_fd;
   core::StateVector f;
   linearize(dyn, x, u, A, B, &f);
   finiteDifferences(dyn, x, u, A_fd, B_fd);
@@ -56,17 +56,17 @@ void expectMatchesFiniteDifferences(const sim::FixedWingDynamics& dyn, const cor
 }
 
 TEST(Linearization, MatchesCentralDifferencesAtTrim) {
-  const sim::AirframeParams a = edge540();
-  const sim::FixedWingDynamics dyn(a);
-  const sim::TrimResult t = sim::trimLevelFlight(a, 6.0);
+  const model::AirframeParams a = edge540();
+  const model::FixedWingDynamics dyn(a);
+  const model::TrimResult t = model::trimLevelFlight(a, 6.0);
   ASSERT_TRUE(t.success);
   expectMatchesFiniteDifferences(dyn, t.stateAt(Eigen::Vector3d(1, 2, 1.5), 0.7), t.u);
 }
 
 TEST(Linearization, MatchesCentralDifferencesInAManoeuvre) {
-  const sim::AirframeParams a = edge540();
-  const sim::FixedWingDynamics dyn(a);
-  const sim::TrimResult t = sim::trimLevelFlight(a, 6.0);
+  const model::AirframeParams a = edge540();
+  const model::FixedWingDynamics dyn(a);
+  const model::TrimResult t = model::trimLevelFlight(a, 6.0);
   core::StateVector x = t.x;
   x.segment<3>(sx::kEuler) << 0.6, -0.4, 2.0;
   x.segment<3>(sx::kOmega) << 2.0, -1.0, 0.5;
@@ -79,12 +79,12 @@ TEST(Linearization, MatchesCentralDifferencesInAManoeuvre) {
 }
 
 TEST(Linearization, CallableForTvlqrGivesTheSameMatrices) {
-  const sim::AirframeParams a = edge540();
-  const sim::FixedWingDynamics dyn(a);
-  const sim::TrimResult t = sim::trimLevelFlight(a, 7.0);
-  const control::Linearization lin = makeLinearization(dyn);
-  control::StateMatrix A1, A2;
-  control::InputMatrix B1, B2;
+  const model::AirframeParams a = edge540();
+  const model::FixedWingDynamics dyn(a);
+  const model::TrimResult t = model::trimLevelFlight(a, 7.0);
+  const Linearization lin = makeLinearization(dyn);
+  StateMatrix A1, A2;
+  InputMatrix B1, B2;
   lin(t.x, t.u, A1, B1);
   linearize(dyn, t.x, t.u, A2, B2);
   EXPECT_EQ(A1, A2);
@@ -92,4 +92,4 @@ TEST(Linearization, CallableForTvlqrGivesTheSameMatrices) {
 }
 
 }  // namespace
-}  // namespace aerobat::planning
+}  // namespace aerobat::model

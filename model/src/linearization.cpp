@@ -1,20 +1,20 @@
-#include "aerobat/planning/linearization.hpp"
+#include "aerobat/model/linearization.hpp"
 
 #include <ceres/jet.h>
 
-namespace aerobat::planning {
+namespace aerobat::model {
 
 namespace {
 // f does not depend on the position (the wind is uniform), so the three position columns
 // of A are zero and the Jet only carries the other 13 states and the 4 inputs (~20 % faster
-// than 20 derivatives; tests/planning/linearization_test.cpp checks A against finite
+// than 20 derivatives; tests/model/linearization_test.cpp checks A against finite
 // differences, position columns included).
 constexpr int kFirst = core::sx::kEuler;
 constexpr int kFree = core::kStateDim - kFirst + core::kInputDim;  // 17
 using Jet = ceres::Jet<double, kFree>;
 }  // namespace
 
-void derivativeAndJacobian(const sim::FixedWingDynamics& dynamics, const core::StateVector& x,
+void derivativeAndJacobian(const FixedWingDynamics& dynamics, const core::StateVector& x,
                            const core::InputVector& u, core::StateVector& f, StateInputJacobian& F) {
   core::StateVec<Jet> xj;
   core::InputVec<Jet> uj;
@@ -29,8 +29,8 @@ void derivativeAndJacobian(const sim::FixedWingDynamics& dynamics, const core::S
   }
 }
 
-void linearize(const sim::FixedWingDynamics& dynamics, const core::StateVector& x, const core::InputVector& u,
-               control::StateMatrix& A, control::InputMatrix& B, core::StateVector* f) {
+void linearize(const FixedWingDynamics& dynamics, const core::StateVector& x, const core::InputVector& u,
+               StateMatrix& A, InputMatrix& B, core::StateVector* f) {
   core::StateVector fx;
   StateInputJacobian F;
   derivativeAndJacobian(dynamics, x, u, fx, F);
@@ -39,9 +39,9 @@ void linearize(const sim::FixedWingDynamics& dynamics, const core::StateVector& 
   if (f != nullptr) *f = fx;
 }
 
-control::Linearization makeLinearization(const sim::FixedWingDynamics& dynamics) {
-  return [&dynamics](const core::StateVector& x, const core::InputVector& u, control::StateMatrix& A,
-                     control::InputMatrix& B) { linearize(dynamics, x, u, A, B); };
+Linearization makeLinearization(const FixedWingDynamics& dynamics) {
+  return [&dynamics](const core::StateVector& x, const core::InputVector& u, StateMatrix& A,
+                     InputMatrix& B) { linearize(dynamics, x, u, A, B); };
 }
 
-}  // namespace aerobat::planning
+}  // namespace aerobat::model

@@ -1,4 +1,4 @@
-#include "aerobat/sim/trim.hpp"
+#include "aerobat/model/trim.hpp"
 
 #include <cmath>
 #include <iomanip>
@@ -7,9 +7,9 @@
 
 #include <ceres/ceres.h>
 
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -160,4 +160,4 @@ std::string formatTrim(const TrimResult& t) {
   return os.str();
 }
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

@@ -1,4 +1,4 @@
-#include "aerobat/sim/airframe.hpp"
+#include "aerobat/model/airframe.hpp"
 
 #include <cmath>
 #include <iomanip>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
-namespace aerobat::sim {
+namespace aerobat::model {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -242,4 +242,4 @@ AirframeParams loadAirframe(const std::filesystem::path& path) {
   return a;
 }
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model

@@ -1,18 +1,19 @@
 #pragma once
 /// \file camera_rig.hpp
-/// Geometry of the simulated stereo camera (thesis §3.2.2, §5.2.2): a rectified pinhole pair
-/// on a roll/pitch gimbal, so the cameras stay level and look along the vehicle yaw. The
-/// left camera sits at the vehicle position, the right one `baseline` to its right. Camera
-/// frame C: x right, y down, z forward (core::StereoFrame). Pixel centres are at integer
-/// coordinates: the image spans [-0.5, width - 0.5] x [-0.5, height - 0.5].
+/// Geometry of the stereo camera (thesis §3.2.2, §5.2.2): a rectified pinhole pair on a
+/// roll/pitch gimbal, so the cameras stay level and look along the vehicle yaw. The left
+/// camera sits at the vehicle position, the right one `baseline` to its right. Camera frame
+/// C: x right, y down, z forward (core::StereoFrame). Pixel centres are at integer
+/// coordinates: the image spans [-0.5, width - 0.5] x [-0.5, height - 0.5]. The one home of
+/// the rig's poses: the simulated cameras (sim/) and the estimator's camera model use them.
 
 #include <optional>
 
 #include <Eigen/Core>
 
-#include "aerobat/sim/sensor_options.hpp"
+#include "aerobat/model/camera_geometry.hpp"
 
-namespace aerobat::sim {
+namespace aerobat::model {
 
 /// Pinhole intrinsics without distortion (square pixels, centred principal point).
 struct PinholeIntrinsics {
@@ -21,7 +22,7 @@ struct PinholeIntrinsics {
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  ///< pixels
 
   /// fx = (width / 2) / tan(hfov / 2), fy = fx, cx = (width - 1) / 2, cy = (height - 1) / 2.
-  static PinholeIntrinsics fromOptions(const CameraOptions& options) noexcept;
+  static PinholeIntrinsics fromGeometry(const CameraGeometry& geometry) noexcept;
   /// Pixel of a point in the camera frame (z > 0 expected).
   [[nodiscard]] Eigen::Vector2d project(const Eigen::Vector3d& p_C) const noexcept {
     return {fx * p_C.x() / p_C.z() + cx, fy * p_C.y() / p_C.z() + cy};
@@ -46,13 +47,16 @@ struct CameraPose {
 /// The gimballed stereo pair.
 class StereoRig {
  public:
-  explicit StereoRig(const CameraOptions& options) noexcept
-      : intrinsics_(PinholeIntrinsics::fromOptions(options)), baseline_m_(options.baseline_m) {}
+  explicit StereoRig(const CameraGeometry& geometry) noexcept
+      : intrinsics_(PinholeIntrinsics::fromGeometry(geometry)), baseline_m_(geometry.baseline_m) {}
 
   [[nodiscard]] const PinholeIntrinsics& intrinsics() const noexcept { return intrinsics_; }
   [[nodiscard]] double baseline() const noexcept { return baseline_m_; }
   /// Left camera at the vehicle position p_BinW, level, looking along `yaw` (rad).
   [[nodiscard]] static CameraPose leftPose(const Eigen::Vector3d& p_BinW, double yaw) noexcept;
+  /// Left camera of a body pose: leftPose(p_BinW, yaw) with the z-y-x Euler yaw of R_BtoW,
+  /// atan2(R(1, 0), R(0, 0)) (the estimator's path: its state holds a rotation, not angles).
+  [[nodiscard]] static CameraPose leftPoseOfBody(const Eigen::Matrix3d& R_BtoW, const Eigen::Vector3d& p_BinW) noexcept;
   /// Right camera: the left pose moved `baseline` along the camera x axis (to the right).
   [[nodiscard]] CameraPose rightPose(const Eigen::Vector3d& p_BinW, double yaw) const noexcept;
   /// Pixel of p_W in the given camera, or nothing when behind it (z < min_depth_m) or
@@ -67,4 +71,4 @@ class StereoRig {
   double baseline_m_;
 };
 
-}  // namespace aerobat::sim
+}  // namespace aerobat::model
