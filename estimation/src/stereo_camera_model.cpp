@@ -1,19 +1,9 @@
 #include "aerobat/estimation/stereo_camera_model.hpp"
 
-#include <cmath>
-
 namespace aerobat::estimation {
 
 CameraPoseW StereoCameraModel::leftCamera(const Eigen::Matrix3d& R_BtoW, const Eigen::Vector3d& p_W) noexcept {
-  const double yaw = std::atan2(R_BtoW(1, 0), R_BtoW(0, 0));
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  CameraPoseW cam;
-  // Columns: camera x (right), y (down), z (forward) in W; same as model::StereoRig::leftPose.
-  cam.R_CtoW << s, 0.0, c,  //
-      -c, 0.0, s,           //
-      0.0, -1.0, 0.0;
-  cam.p_CinW = p_W;
-  return cam;
+  return model::StereoRig::leftPoseOfBody(R_BtoW, p_W);
 }
 
 bool StereoCameraModel::project(const CameraPoseW& cam, const Eigen::Vector3d& p_W, Eigen::Vector4d& uv,

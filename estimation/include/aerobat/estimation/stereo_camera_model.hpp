@@ -2,9 +2,10 @@
 /// \file stereo_camera_model.hpp
 /// Camera poses and projections of the gimballed stereo rig as the filter models them.
 ///
-/// The rig (sim/camera_rig.hpp, thesis §3.2.2) sits on a roll/pitch gimbal: the cameras stay
+/// The rig (model/camera_rig.hpp, thesis §3.2.2) sits on a roll/pitch gimbal: the cameras stay
 /// LEVEL and look along the vehicle yaw, so the camera-to-body rotation is not constant. From
-/// a body pose (R_BtoW, p_W) the filter builds the left camera as
+/// a body pose (R_BtoW, p_W) the filter takes the rig's left camera (model::StereoRig::
+/// leftPoseOfBody, the same geometry the simulated cameras use):
 ///   R_CtoW = Rz(yaw(R_BtoW)) * R_level,  yaw = atan2(R(1,0), R(0,0))  (z-y-x Euler yaw),
 ///   p_CinW = p_W (left camera at the centre of mass),
 /// and the right camera `baseline` along the left camera's x axis. R_level maps the camera
@@ -15,14 +16,12 @@
 #include <Eigen/Core>
 
 #include "aerobat/estimation/feature_frame.hpp"
+#include "aerobat/model/camera_rig.hpp"
 
 namespace aerobat::estimation {
 
-/// Left camera pose in W.
-struct CameraPoseW {
-  Eigen::Matrix3d R_CtoW = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d p_CinW = Eigen::Vector3d::Zero();
-};
+/// Left camera pose in W (the rig's camera pose type).
+using CameraPoseW = model::CameraPose;
 
 class StereoCameraModel {
  public:
