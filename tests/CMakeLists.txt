@@ -15,6 +15,8 @@ aerobat_add_test_dir(model LIBS aerobat::model Ceres::ceres)
 aerobat_add_test_dir(sim LIBS aerobat::sim Ceres::ceres)
 aerobat_add_test_dir(estimation LIBS aerobat::estimation aerobat::sim)
 aerobat_add_test_dir(mapping LIBS aerobat::mapping aerobat::sim aerobat_opencv aerobat_octomap)
+# The map predictor's true world in its test is the app's adapter over the simulator.
+target_link_libraries(mapping_map_predictor_test PRIVATE aerobat::app)
 aerobat_add_test_dir(planning LIBS aerobat::planning aerobat::sim Ceres::ceres aerobat_ompl)
 aerobat_add_test_dir(control LIBS aerobat::control aerobat::sim Ceres::ceres)
 # DDS wrapper and loopback exchange (TopicMeter, the monitor's accounting, lives in aerobat::app).

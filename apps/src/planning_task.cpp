@@ -17,8 +17,10 @@ PlanningTask::PlanningTask(const Mission& mission, Channels& channels)
   frontier_horizon_ = mission.nmpc.geometry.horizon.method != planning::HorizonMethod::kTime;
   if (mission.prediction_s > 0.0) {
     const auto sensor = mission.sensor == "stereo" ? mapping::PredictionSensor::kStereo : mapping::PredictionSensor::kLidar;
+    const double rate_hz = sensor == mapping::PredictionSensor::kStereo ? mission.camera.rate_hz : mission.lidar.rate_hz;
+    true_world_ = std::make_unique<SimTrueWorld>(*mission.world, mission.lidar);
     predictor_ = std::make_unique<mapping::MapPredictor>(
-        *mission.world, mission.mapping.predictorOptions(sensor, mission.lidar, mission.camera));
+        *true_world_, mission.mapping.predictorOptions(sensor, rate_hz, mission.camera.geometry));
   }
 }
 

@@ -11,28 +11,19 @@ namespace {
 /// Moves an exact face hit into the wall cell (see OctomapMapper::insertLidarScan).
 constexpr double kFaceNudgeM = 1e-3;
 
-sim::LidarOptions noiseless(sim::LidarOptions o) {
-  o.range_noise_sigma = 0.0;  // a perfect prediction
-  return o;
-}
-
 }  // namespace
 
-MapPredictor::MapPredictor(const sim::World& world, const MapPredictorOptions& options)
-    : world_(world), options_(options), lidar_(world, noiseless(options.lidar), 0) {
+MapPredictor::MapPredictor(TrueWorldView& world, const MapPredictorOptions& options)
+    : world_(world), options_(options) {
   if (options_.sensor == PredictionSensor::kStereo) {
     if (options_.stereo_rays < 2) throw std::invalid_argument("MapPredictorOptions: stereo_rays must be >= 2");
     if (!(options_.stereo_max_depth_m > 0.0)) {
       throw std::invalid_argument("MapPredictorOptions: stereo_max_depth_m must be > 0");
     }
-    if (!(options_.camera.geometry.hfov_rad > 0.0 && options_.camera.geometry.hfov_rad < 3.1)) {
+    if (!(options_.camera.hfov_rad > 0.0 && options_.camera.hfov_rad < 3.1)) {
       throw std::invalid_argument("MapPredictorOptions: camera.hfov_rad must be in (0, 3.1)");
     }
   }
-}
-
-double MapPredictor::sensorRateHz() const noexcept {
-  return options_.sensor == PredictionSensor::kLidar ? options_.lidar.rate_hz : options_.camera.rate_hz;
 }
 
 std::vector<SensorPose> MapPredictor::samplePoses(const std::function<SensorPose(double)>& pose_at,
@@ -53,7 +44,7 @@ PredictionStats MapPredictor::predict(const OccupancyGrid2D& current, std::span<
     ++stats.poses;
     const Eigen::Vector2d o = pose.p_W.head<2>();
     if (options_.sensor == PredictionSensor::kLidar) {
-      lidar_.scan(0, pose.p_W, pose.yaw, scan_);
+      world_.lidarScan(pose.p_W, pose.yaw, scan_);
       for (int k = 0; k < scan_.beam_count; ++k) {
         const double a = pose.yaw + scan_.angle_min + k * scan_.angle_increment;
         const Eigen::Vector2d dir(std::cos(a), std::sin(a));
@@ -64,13 +55,13 @@ PredictionStats MapPredictor::predict(const OccupancyGrid2D& current, std::span<
       }
     } else {
       const int n = options_.stereo_rays;
-      const double fov = options_.camera.geometry.hfov_rad;
+      const double fov = options_.camera.hfov_rad;
       for (int k = 0; k < n; ++k) {
         const double off = fov * (static_cast<double>(k) / (n - 1) - 0.5);
         const double range = options_.stereo_max_depth_m / std::cos(off);  // depth limit along the optical axis
         const Eigen::Vector2d dir(std::cos(pose.yaw + off), std::sin(pose.yaw + off));
-        const sim::RayHit2D h = world_.raycast2D(o, dir, range);
-        stats.cells_revealed += traceRay(o, o + (h.hit ? h.distance + kFaceNudgeM : range) * dir, h.hit, predicted);
+        const TrueRayHit h = world_.raycast2D(o, dir, range);
+        stats.cells_revealed += traceRay(o, o + (h.hit ? h.distance_m + kFaceNudgeM : range) * dir, h.hit, predicted);
         ++stats.rays;
       }
     }

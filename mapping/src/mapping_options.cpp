@@ -43,11 +43,11 @@ MappingOptions MappingOptions::fromConfig(const core::ConfigNode& m) {
   return o;
 }
 
-MapPredictorOptions MappingOptions::predictorOptions(PredictionSensor sensor, const sim::LidarOptions& lidar,
-                                                     const sim::CameraOptions& camera) const {
+MapPredictorOptions MappingOptions::predictorOptions(PredictionSensor sensor, double sensor_rate_hz,
+                                                     const model::CameraGeometry& camera) const {
   MapPredictorOptions p;
   p.sensor = sensor;
-  p.lidar = lidar;
+  p.sensor_rate_hz = sensor_rate_hz;
   p.camera = camera;
   p.stereo_max_depth_m = stereo.max_depth_m;
   p.stereo_rays = prediction_stereo_rays;

@@ -10,6 +10,10 @@ foreach(src ${bench_srcs})
     Ceres::ceres aerobat_opencv aerobat_octomap aerobat_pcl aerobat_ompl
     benchmark::benchmark Threads::Threads)
 endforeach()
+# The map prediction's true world is the app's adapter over the simulator.
+if(TARGET bench_mapping)
+  target_link_libraries(bench_mapping PRIVATE aerobat::app)
+endif()
 # The latency-chain benchmark flies the whole stack in-process.
 if(TARGET bench_latency_chain)
   target_link_libraries(bench_latency_chain PRIVATE aerobat::app)

@@ -25,6 +25,7 @@
 #include <octomap/OcTree.h>
 #include <opencv2/core.hpp>
 
+#include "aerobat/apps/sim_true_world.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_predictor.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
@@ -384,8 +385,11 @@ void BM_MapPrediction(benchmark::State& state) {
   Pose v;
   const mapping::OccupancyGrid2D grid = observedMap(0.5, &v);
   mapping::MapPredictorOptions o;
-  o.sensor = state.range(0) == 0 ? mapping::PredictionSensor::kLidar : mapping::PredictionSensor::kStereo;
-  mapping::MapPredictor predictor(hallway(), o);
+  const bool stereo = state.range(0) != 0;
+  o.sensor = stereo ? mapping::PredictionSensor::kStereo : mapping::PredictionSensor::kLidar;
+  o.sensor_rate_hz = stereo ? sim::CameraOptions{}.rate_hz : sim::LidarOptions{}.rate_hz;
+  apps::SimTrueWorld view(hallway(), sim::LidarOptions{});
+  mapping::MapPredictor predictor(view, o);
   const Eigen::Vector3d dir(std::cos(v.yaw), std::sin(v.yaw), 0.0);
   const auto poses = mapping::MapPredictor::samplePoses(
       [&](double t) { return mapping::SensorPose{v.p + 5.0 * t * dir, v.yaw}; }, 0.1, predictor.sensorRateHz());

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "../sim/test_worlds.hpp"
+#include "aerobat/apps/sim_true_world.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
 
 namespace aerobat::mapping {
@@ -48,9 +49,10 @@ TEST(MapPredictor, LidarCellsSeenFromFuturePosesBecomeKnownAndTheCurrentMapIsUnc
   const sim::World world = lCorridor();
   const OccupancyGrid2D current = observedAtStart(world);
   const OccupancyGrid2D before = current;
-  MapPredictorOptions o;
-  o.lidar.range_m = 4.0;
-  MapPredictor predictor(world, o);
+  sim::LidarOptions lidar;
+  lidar.range_m = 4.0;
+  apps::SimTrueWorld view(world, lidar);
+  MapPredictor predictor(view, MapPredictorOptions{});
   // Flying on along the corridor, 5 m/s, LIDAR at 100 Hz over 0.2 s.
   const auto poses = MapPredictor::samplePoses(
       [](double t) { return SensorPose{V3(2.0 + 5.0 * t, 2.5, 1.5), 0.0}; }, 0.2, predictor.sensorRateHz());
@@ -95,8 +97,9 @@ TEST(MapPredictor, StereoRaysRevealTheCameraFieldOfViewAtTheSliceHeight) {
   o.sensor = PredictionSensor::kStereo;
   o.stereo_max_depth_m = 5.0;
   o.stereo_rays = 64;
-  MapPredictor predictor(world, o);
-  EXPECT_DOUBLE_EQ(predictor.sensorRateHz(), 30.0);
+  o.sensor_rate_hz = 30.0;
+  apps::SimTrueWorld view(world, sim::LidarOptions{});
+  MapPredictor predictor(view, o);
   // Looking up the second leg from the corner.
   const std::vector<SensorPose> poses = {{V3(9.5, 2.5, 1.5), std::numbers::pi / 2.0}};
   const OccupancyGrid2D predicted = predictor.predict(current, poses);
@@ -126,7 +129,8 @@ TEST(MapPredictor, StereoRaysRevealTheCameraFieldOfViewAtTheSliceHeight) {
 TEST(MapPredictor, NoPosesGiveACopy) {
   const sim::World world = lCorridor();
   const OccupancyGrid2D current = observedAtStart(world);
-  MapPredictor predictor(world, MapPredictorOptions{});
+  apps::SimTrueWorld view(world, sim::LidarOptions{});
+  MapPredictor predictor(view, MapPredictorOptions{});
   OccupancyGrid2D predicted;
   const PredictionStats st = predictor.predict(current, {}, predicted);
   EXPECT_EQ(st.cells_revealed, 0);
@@ -134,6 +138,47 @@ TEST(MapPredictor, NoPosesGiveACopy) {
   EXPECT_TRUE(MapPredictor::samplePoses([](double) { return SensorPose{}; }, 0.0, 100.0).empty());
   // 0.05 s at 30 Hz: one frame (t = 1/30 s).
   EXPECT_EQ(MapPredictor::samplePoses([](double) { return SensorPose{}; }, 0.05, 30.0).size(), 1U);
+}
+
+/// A world of one round room: every ray meets a wall `radius_m` from the origin.
+class RoundRoom final : public TrueWorldView {
+ public:
+  explicit RoundRoom(double radius_m) : radius_m_(radius_m) {}
+  void lidarScan(const Eigen::Vector3d& /*p_SinW*/, double /*yaw*/, core::LidarScan& out) override {
+    out.angle_min = -0.5;
+    out.angle_increment = 0.5;
+    out.range_max = 10.0;
+    out.beam_count = 3;
+    for (int k = 0; k < 3; ++k) out.ranges[static_cast<std::size_t>(k)] = static_cast<float>(radius_m_);
+  }
+  [[nodiscard]] TrueRayHit raycast2D(const Eigen::Vector2d& /*origin_W*/, const Eigen::Vector2d& /*dir_W*/,
+                                     double max_range_m) const override {
+    return radius_m_ <= max_range_m ? TrueRayHit{true, radius_m_} : TrueRayHit{false, max_range_m};
+  }
+
+ private:
+  double radius_m_;
+};
+
+TEST(MapPredictor, ReadsTheTrueWorldOnlyThroughItsView) {
+  const OccupancyGrid2D current(100, 100, 0.1, Eigen::Vector2d::Zero());  // 10 m x 10 m, unknown
+  RoundRoom room(2.0);
+  MapPredictorOptions o;  // LIDAR
+  MapPredictor lidar(room, o);
+  const std::vector<SensorPose> pose = {{V3(5.05, 5.05, 1.5), 0.0}};
+  const OccupancyGrid2D by_lidar = lidar.predict(current, pose);
+  // The centre beam: free up to the wall 2 m ahead, the wall cell occupied, nothing beyond.
+  EXPECT_EQ(by_lidar.at(by_lidar.worldToCell({6.55, 5.05})), CellState::kFree);
+  EXPECT_EQ(by_lidar.at(by_lidar.worldToCell({7.05, 5.05})), CellState::kOccupied);
+  EXPECT_EQ(by_lidar.at(by_lidar.worldToCell({7.55, 5.05})), CellState::kUnknown);
+  EXPECT_EQ(by_lidar.at(by_lidar.worldToCell({3.05, 5.05})), CellState::kUnknown);  // behind: no beam
+
+  o.sensor = PredictionSensor::kStereo;
+  o.stereo_max_depth_m = 1.0;  // the wall is out of depth: free space only
+  MapPredictor stereo(room, o);
+  const OccupancyGrid2D by_stereo = stereo.predict(current, pose);
+  EXPECT_EQ(by_stereo.at(by_stereo.worldToCell({5.85, 5.05})), CellState::kFree);
+  EXPECT_EQ(by_stereo.at(by_stereo.worldToCell({7.05, 5.05})), CellState::kUnknown);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/mission.hpp"
+#include "aerobat/apps/sim_true_world.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_predictor.hpp"
 #include "aerobat/middleware/task.hpp"
@@ -56,6 +57,7 @@ class PlanningTask final : public middleware::Task {
   [[nodiscard]] MapPtr predictedMap(const EstimateMsg& estimate, core::TimeNs t_now_ns);
   bool frontier_horizon_ = false;
   mapping::FrontierSearch frontier_search_;
+  std::unique_ptr<SimTrueWorld> true_world_;          ///< the predictor's true world (prediction_s > 0)
   std::unique_ptr<mapping::MapPredictor> predictor_;  ///< only when prediction_s > 0
   mapping::OccupancyGrid2D predicted_grid_;
   core::Trajectory tracked_;  ///< trajectory of the newest feasible plan (empty before it)

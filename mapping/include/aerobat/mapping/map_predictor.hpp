@@ -13,15 +13,16 @@
 /// free cells, so a known-occupied cell there is a mapping error the prediction does not
 /// pretend to fix).
 ///
-/// Sensors:
-/// - LIDAR: sim::LidarModel scans (range noise switched off: a perfect prediction) from each pose.
-/// - Stereo: exact 2D ray casts (World::raycast2D) from the camera over its horizontal field of
-///   view at the map plane, `stereo_rays` rays per pose, up to the stereo reconstruction's
-///   max depth (converted to a range per ray). It stands for what the stereo pipeline inserts:
-///   a planar, LIDAR-like measurement of the walls at the camera height (thesis §6.2).
+/// Sensors (both read the true world through a TrueWorldView the app provides):
+/// - LIDAR: noiseless scans of the mission's LIDAR (TrueWorldView::lidarScan) from each pose.
+/// - Stereo: exact 2D ray casts (TrueWorldView::raycast2D) from the camera over its horizontal
+///   field of view at the map plane, `stereo_rays` rays per pose, up to the stereo
+///   reconstruction's max depth (converted to a range per ray). It stands for what the stereo
+///   pipeline inserts: a planar, LIDAR-like measurement of the walls at the camera height
+///   (thesis §6.2).
 ///
-/// Thread safety: not thread-safe (the LIDAR model owns a generator); one owner (the planning
-/// task) calls it. Holds the world by reference: it must outlive the predictor.
+/// Thread safety: not thread-safe (the view's LIDAR owns a generator); one owner (the planning
+/// task) calls it. Holds the view by reference: it must outlive the predictor.
 
 #include <cstdint>
 #include <functional>
@@ -30,10 +31,10 @@
 
 #include <Eigen/Core>
 
+#include "aerobat/core/sensor_data.hpp"
 #include "aerobat/mapping/occupancy_grid.hpp"
-#include "aerobat/sim/lidar_model.hpp"
-#include "aerobat/sim/sensor_options.hpp"
-#include "aerobat/sim/world.hpp"
+#include "aerobat/mapping/true_world_view.hpp"
+#include "aerobat/model/camera_geometry.hpp"
 
 namespace aerobat::mapping {
 
@@ -47,8 +48,8 @@ enum class PredictionSensor : std::uint8_t { kLidar, kStereo };
 
 struct MapPredictorOptions {
   PredictionSensor sensor = PredictionSensor::kLidar;
-  sim::LidarOptions lidar;    ///< used for kLidar (its range noise is ignored)
-  sim::CameraOptions camera;  ///< used for kStereo: hfov_rad, rate_hz
+  double sensor_rate_hz = 100.0;  ///< how often the predicted sensor fires (the mission's LIDAR or camera rate)
+  model::CameraGeometry camera;   ///< used for kStereo: hfov_rad
   double stereo_max_depth_m = 5.0;  ///< StereoReconstructionOptions::max_depth_m
   int stereo_rays = 64;             ///< rays per pose across the camera's hfov
 };
@@ -63,7 +64,7 @@ struct PredictionStats {
 class MapPredictor {
  public:
   /// Throws std::invalid_argument for stereo_rays < 2 or a non-positive max depth.
-  MapPredictor(const sim::World& world, const MapPredictorOptions& options);
+  MapPredictor(TrueWorldView& world, const MapPredictorOptions& options);
 
   /// predicted := current + the simulated observations from `poses` (see file comment).
   /// `predicted` is resized/overwritten (no allocation when it already has current's size).
@@ -81,7 +82,7 @@ class MapPredictor {
   [[nodiscard]] static std::vector<SensorPose> samplePoses(const std::function<SensorPose(double)>& pose_at,
                                                            double prediction_s, double rate_hz);
   /// Rate of the configured sensor (what samplePoses should be called with).
-  [[nodiscard]] double sensorRateHz() const noexcept;
+  [[nodiscard]] double sensorRateHz() const noexcept { return options_.sensor_rate_hz; }
 
   [[nodiscard]] const MapPredictorOptions& options() const noexcept { return options_; }
 
@@ -90,9 +91,8 @@ class MapPredictor {
   /// when `hit`. Returns cells revealed.
   int traceRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to, bool hit, OccupancyGrid2D& grid) const;
 
-  const sim::World& world_;
+  TrueWorldView& world_;
   MapPredictorOptions options_;
-  sim::LidarModel lidar_;
   core::LidarScan scan_;
 };
 

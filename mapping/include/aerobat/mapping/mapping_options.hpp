@@ -31,9 +31,10 @@ struct MappingOptions {
   ///   ceiling_z_m, frontier_min_cells, frontier_start_radius_m, prediction_stereo_rays.
   static MappingOptions fromConfig(const core::ConfigNode& mapping);
 
-  /// Options of a MapPredictor for the mission's sensor.
-  [[nodiscard]] MapPredictorOptions predictorOptions(PredictionSensor sensor, const sim::LidarOptions& lidar,
-                                                     const sim::CameraOptions& camera) const;
+  /// Options of a MapPredictor for the mission's sensor: its rate (the LIDAR's or the
+  /// camera's) and the camera geometry (for kStereo).
+  [[nodiscard]] MapPredictorOptions predictorOptions(PredictionSensor sensor, double sensor_rate_hz,
+                                                     const model::CameraGeometry& camera) const;
 
   /// One line per group of options, for the start-of-run printout.
   [[nodiscard]] std::string describe() const;
