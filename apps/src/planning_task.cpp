@@ -8,11 +8,12 @@
 
 namespace aerobat::apps {
 
-PlanningTask::PlanningTask(const Mission& mission, Channels& channels)
+PlanningTask::PlanningTask(const Mission& mission, Channels& channels, const core::WallClock* budget_clock)
     : middleware::Task(mission.task("planning")),
       mission_(mission),
       ch_(channels),
       planner_(mission.airframe, mission.nmpc, mission.seed),
+      budget_clock_(budget_clock),
       frontier_search_(mission.nmpc.frontier.search) {
   frontier_horizon_ = mission.nmpc.geometry.horizon.method != planning::HorizonMethod::kTime;
   if (mission.prediction_s > 0.0) {
@@ -81,6 +82,8 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   req.command.held_input = mission_.trim.u;
   req.command.limits = mission_.input_limits;
   req.command.control_period_s = 1.0 / mission_.task("control").rateHz();
+  req.budget_clock = budget_clock_;
+  req.timing_clock = &timing_clock_;
 
   auto result = std::make_unique<planning::PlanResult>(planner_.plan(req));
   auto rec = std::make_shared<PlanRecord>();

@@ -89,16 +89,12 @@ TimingHistogram histogramOf(const middleware::LatencyHistogram& h) {
 
 }  // namespace
 
-RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog* log_out) {
-  Mission lockstep_copy;
-  if (args.clock == "lockstep") {
-    // Virtual time: wall-clock caps would make results depend on the machine's load. Iteration
-    // caps alone end the solves, so one seed gives bit-identical runs.
-    lockstep_copy = mission_in;
-    lockstep_copy.nmpc.geometry.rrt.time_cap_ms = 0.0;
-    lockstep_copy.nmpc.transcription.max_solve_ms = 0.0;
-  }
-  const Mission& mission = args.clock == "lockstep" ? lockstep_copy : mission_in;
+RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* log_out) {
+  // The planner's wall-clock caps run on this clock in real time. Virtual time passes none:
+  // caps would make results depend on the machine's load; iteration caps alone end the
+  // solves, so one seed gives bit-identical runs.
+  const middleware::MonotonicClock wall_clock;
+  const core::WallClock* planning_budget = args.clock == "lockstep" ? nullptr : &wall_clock;
   // OpenCV's parallel_for_ pool (KLT in the estimator's front end, StereoBM in mapping) would
   // spread each call over worker threads the runtime does not own: unpinned, not SCHED_FIFO,
   // landing on the core of the 100 Hz loop. Image work runs sequentially in the calling task's
@@ -109,7 +105,7 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   SimTask sim(mission, *channels, [&executor] { executor->requestStop(); });
   EstimationTask estimation(mission, *channels);
   MappingTask mapping(mission, *channels);
-  PlanningTask planning(mission, *channels);
+  PlanningTask planning(mission, *channels, planning_budget);
   ControlTask control(mission, *channels);
   middleware::DeadlineMonitor monitor(*executor, mission.task("monitor"));
   std::string dds_status;

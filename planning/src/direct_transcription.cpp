@@ -1,7 +1,6 @@
 #include "aerobat/planning/direct_transcription.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -21,7 +20,6 @@ using detail::KnotVector;
 using detail::kU;
 using detail::kX;
 using detail::kZ;
-using Clock = std::chrono::steady_clock;
 
 constexpr double kInitialTrustRegionRadius = 1e4;  // Ceres' default
 constexpr double kMinCarriedRadius = 1e-6;
@@ -66,7 +64,8 @@ class DirectTranscription::Impl final : public ceres::EvaluationCallback {
     model_.evaluate(z_, h_, evaluate_jacobians);
   }
 
-  TranscriptionResult solve(const TranscriptionProblem& problem, const core::Trajectory* warm_start);
+  TranscriptionResult solve(const TranscriptionProblem& problem, const core::Trajectory* warm_start,
+                            const core::WallClock* clock);
 
   [[nodiscard]] double radius() const noexcept { return radius_; }
   [[nodiscard]] const TranscriptionOptions& options() const noexcept { return options_; }
@@ -205,11 +204,14 @@ ceres::Solver::Options DirectTranscription::Impl::solverOptions(double remaining
 }
 
 TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem& problem,
-                                                     const core::Trajectory* warm_start) {
-  const Clock::time_point t0 = Clock::now();
+                                                     const core::Trajectory* warm_start, const core::WallClock* clock) {
+  const core::TimeNs t0_ns = clock != nullptr ? clock->nowNs() : 0;
   TranscriptionResult result;
   TranscriptionStats& st = result.stats;
-  const auto elapsedMs = [&] { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); };
+  // Only with a clock: the cap (max_solve_ms > 0) and the solve time; without one, iteration
+  // caps alone end the solve and solve_ms stays 0.
+  const bool capped = clock != nullptr && options_.max_solve_ms > 0.0;
+  const auto elapsedMs = [&] { return clock != nullptr ? core::msSince(*clock, t0_ns) : 0.0; };
 
   obstacles_.field = problem.field;
   obstacles_.radius_m = radius_;
@@ -264,7 +266,7 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   double radius = kInitialTrustRegionRadius;  // measured: smaller starting radii for warm starts cost iterations
   for (int round = 0; round < options_.al_rounds && !feasible(m); ++round) {
     double remaining_s = 0.0;
-    if (options_.max_solve_ms > 0.0) {
+    if (capped) {
       remaining_s = (options_.max_solve_ms - elapsedMs()) * 1e-3;
       if (remaining_s <= 0.0) {
         st.hit_time_cap = true;
@@ -283,7 +285,7 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
       radius = std::clamp(summary.iterations.back().trust_region_radius, kMinCarriedRadius, kInitialTrustRegionRadius);
     }
     m = measure();
-    if (options_.max_solve_ms > 0.0 && elapsedMs() >= options_.max_solve_ms) st.hit_time_cap = true;
+    if (capped && elapsedMs() >= options_.max_solve_ms) st.hit_time_cap = true;
     if (feasible(m) || st.hit_time_cap) break;
     const bool stalled =
         summary.termination_type == ceres::CONVERGENCE || summary.final_cost > kStallRatio * summary.initial_cost;
@@ -331,9 +333,9 @@ DirectTranscription::DirectTranscription(const model::FixedWingDynamics& dynamic
 
 DirectTranscription::~DirectTranscription() = default;
 
-TranscriptionResult DirectTranscription::solve(const TranscriptionProblem& problem,
-                                               const core::Trajectory* warm_start) {
-  return impl_->solve(problem, warm_start);
+TranscriptionResult DirectTranscription::solve(const TranscriptionProblem& problem, const core::Trajectory* warm_start,
+                                               const core::WallClock* clock) {
+  return impl_->solve(problem, warm_start, clock);
 }
 
 double DirectTranscription::obstacleRadius() const noexcept { return impl_->radius(); }

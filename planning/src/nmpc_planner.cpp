@@ -1,7 +1,6 @@
 #include "aerobat/planning/nmpc_planner.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -13,9 +12,18 @@ namespace aerobat::planning {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+/// Milliseconds since construction or restart() on an optional clock; always 0 without one.
+class Stopwatch {
+ public:
+  explicit Stopwatch(const core::WallClock* clock) noexcept : clock_(clock), t0_ns_(now()) {}
+  void restart() noexcept { t0_ns_ = now(); }
+  [[nodiscard]] double ms() const noexcept { return clock_ != nullptr ? core::msSince(*clock_, t0_ns_) : 0.0; }
 
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+ private:
+  [[nodiscard]] core::TimeNs now() const noexcept { return clock_ != nullptr ? clock_->nowNs() : 0; }
+  const core::WallClock* clock_;
+  core::TimeNs t0_ns_;
+};
 
 constexpr double kTrimStep_mps = 0.5;        // spacing of the trim table
 constexpr double kSmoothedSampleStep_m = 0.2;  // PlanResult::smoothed_samples spacing
@@ -247,14 +255,16 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
     }
   }
   // Best of N within one tree's time cap: a further tree starts only while the phase has used
-  // less than rrt_time_cap_ms (a real-time stereo cycle spent 191 ms in 8 capped trees). No
-  // limit when the cap is 0 (lockstep: bit-identical runs).
-  const Clock::time_point t_trees = Clock::now();
-  const double trees_budget_ms = options_.geometry.rrt.time_cap_ms;
-  RrtResult rrt = rrt_.plan(p_rrt, rrt_goal, field);
+  // less than rrt_time_cap_ms on the budget clock (a real-time stereo cycle spent 191 ms in 8
+  // capped trees). No limit without a budget clock (lockstep: bit-identical runs) or when the
+  // cap is 0.
+  const core::WallClock* budget = request.budget_clock;
+  const Stopwatch trees(budget);
+  const double trees_budget_ms = budget != nullptr ? options_.geometry.rrt.time_cap_ms : 0.0;
+  RrtResult rrt = rrt_.plan(p_rrt, rrt_goal, field, budget);
   for (int k = 1; k < options_.rrt_attempts; ++k) {
-    if (trees_budget_ms > 0.0 && msSince(t_trees) >= trees_budget_ms) break;
-    RrtResult other = rrt_.plan(p_rrt, rrt_goal, field);
+    if (trees_budget_ms > 0.0 && trees.ms() >= trees_budget_ms) break;
+    RrtResult other = rrt_.plan(p_rrt, rrt_goal, field, budget);
     if (betterPath(other, rrt, request.map->grid(), options_.rrt_unknown_weight)) rrt = std::move(other);
   }
   res.rrt_status = rrt.status;
@@ -318,20 +328,20 @@ void NmpcPlanner::clipToKnownSpace(const TimedPath& path, const mapping::Distanc
 }
 
 PlanResult NmpcPlanner::plan(const PlanRequest& request) {
-  const Clock::time_point t0 = Clock::now();
+  const Stopwatch total(request.timing_clock);
   PlanResult res;
   res.seq = ++seq_;
   res.t_plan_ns = request.t_now_ns;
   res.goal_W = request.goal_W;
   const auto done = [&](const std::string& failure) {
     res.failure = failure;
-    res.timings.total_ms = msSince(t0);
+    res.timings.total_ms = total.ms();
     return res;
   };
   if (request.map == nullptr) return done("no map");
 
   // 1. Start state (thesis §4.1), at t_now + latency snapped to the previous plan's knot grid.
-  Clock::time_point t = Clock::now();
+  Stopwatch phase(request.timing_clock);
   const PlanResult* prev = request.previous;
   const core::Trajectory* warm = prev != nullptr && prev->feasible && options_.transcription.warm_start &&
                                          !prev->trajectory.empty()
@@ -342,23 +352,23 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   command.control_period_s = options_.control_period_s;
   res.start_state = predictStartState(dynamics_, request.x_now, request.t_now_ns,
                                       core::nsToSeconds(t_start_ns - request.t_now_ns), command);
-  res.timings.predict_ms = msSince(t);
+  res.timings.predict_ms = phase.ms();
   if (!res.start_state.allFinite()) return done("start state prediction is not finite");
 
   // 2. RRT, or the previous path when it is still clear (fast path).
-  t = Clock::now();
+  phase.restart();
   const std::string path_failure = findPath(request, res);
-  res.timings.rrt_ms = msSince(t);
+  res.timings.rrt_ms = phase.ms();
   if (!path_failure.empty()) return done(path_failure);
 
   // 3–4. Smoothing, time parametrisation, horizon point (thesis §4.2–4.3).
-  t = Clock::now();
+  phase.restart();
   const TimedPath path = smoothAndSelect(request, res);
-  res.timings.smoothing_ms = msSince(t);
+  res.timings.smoothing_ms = phase.ms();
   if (path.empty()) return done("smoothing produced an empty path");
 
   // 5. Direct transcription (thesis §4.3, eq. 4.1–4.2), seeded along the path to the horizon.
-  t = Clock::now();
+  phase.restart();
   TranscriptionProblem& problem = res.problem;
   problem.t_start_ns = t_start_ns;
   problem.x_initial = res.start_state;
@@ -376,18 +386,18 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   const double t_extra = onFrontier(res.horizon.rule) && off_path_m > 1e-6 ? off_path_m / v_cross : 0.0;
   problem.guide_duration_s = res.horizon.t_s + t_extra;
   problem.guide_p_W = guidePositions(path, res.horizon.t_s, res.horizon.p_W, t_extra, n);
-  TranscriptionResult tr = transcription_.solve(problem, warm);
+  TranscriptionResult tr = transcription_.solve(problem, warm, request.budget_clock);
   problem.field = nullptr;  // the result does not keep the map alive
   res.transcription = tr.stats;
   res.trajectory = std::move(tr.trajectory);
-  res.timings.transcription_ms = msSince(t);
+  res.timings.transcription_ms = phase.ms();
   if (!tr.feasible) return done("transcription: " + tr.stats.message);
 
   // 6. TVLQR gains (thesis §4.4, eq. 4.3–4.4).
-  t = Clock::now();
+  phase.restart();
   control::TvlqrResult gains = tvlqr_.solve(res.trajectory, model::makeLinearization(dynamics_), res.seq);
   res.tvlqr = gains.stats;
-  res.timings.tvlqr_ms = msSince(t);
+  res.timings.tvlqr_ms = phase.ms();
   if (!gains.ok) return done("tvlqr: Riccati integration diverged");
   res.policy = std::move(gains.policy);
   res.feasible = true;

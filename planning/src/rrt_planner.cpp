@@ -1,7 +1,6 @@
 #include "aerobat/planning/rrt_planner.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -20,8 +19,6 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // OMPL keeps one RNG per object, seeded from a process-global sequence. These subclasses
 // replace each seed with one drawn from our stream (the RNG members are protected).
@@ -104,18 +101,18 @@ std::shared_ptr<ob::RealVectorStateSpace> makeSpace(const mapping::DistanceField
   return space;
 }
 
-/// Iteration cap (deterministic) or-ed with the wall-clock cap. Evaluated inline by RRT's
-/// loop (no watcher thread, unlike OMPL's timed conditions with a check interval).
-ob::PlannerTerminationCondition makeTermination(const RrtOptions& o, Clock::time_point t0, std::uint64_t& checks,
-                                                bool& hit_time_cap) {
+/// Iteration cap (deterministic) or-ed with the wall-clock cap, which needs a clock. Evaluated
+/// inline by RRT's loop (no watcher thread, unlike OMPL's timed conditions with a check interval).
+ob::PlannerTerminationCondition makeTermination(const RrtOptions& o, const core::WallClock* clock, core::TimeNs t0_ns,
+                                                std::uint64_t& checks, bool& hit_time_cap) {
   const auto max_iterations = static_cast<std::uint64_t>(std::max(o.max_iterations, 1));
-  const bool timed = o.time_cap_ms > 0.0;
-  const Clock::time_point deadline =
-      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(o.time_cap_ms));
-  return ob::PlannerTerminationCondition([&checks, &hit_time_cap, max_iterations, timed, deadline]() {
+  const bool timed = clock != nullptr && o.time_cap_ms > 0.0;
+  // Truncated to whole nanoseconds, as a duration_cast of the cap would be.
+  const core::TimeNs deadline_ns = t0_ns + static_cast<core::TimeNs>(o.time_cap_ms * static_cast<double>(core::kNsPerMs));
+  return ob::PlannerTerminationCondition([&checks, &hit_time_cap, max_iterations, timed, clock, deadline_ns]() {
     ++checks;
     if (checks > max_iterations) return true;
-    if (timed && Clock::now() >= deadline) {
+    if (timed && clock->nowNs() >= deadline_ns) {
       hit_time_cap = true;
       return true;
     }
@@ -126,8 +123,8 @@ ob::PlannerTerminationCondition makeTermination(const RrtOptions& o, Clock::time
 }  // namespace
 
 RrtResult RrtPlanner::plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
-                           const mapping::DistanceField2D& field) {
-  const Clock::time_point t0 = Clock::now();
+                           const mapping::DistanceField2D& field, const core::WallClock* clock) {
+  const core::TimeNs t0_ns = clock != nullptr ? clock->nowNs() : 0;
   // Draw every seed up front: the stream advances the same way whatever this call does.
   const std::uint32_t sampler_seed = drawSeed(rng_);
   const std::uint32_t rrt_seed = drawSeed(rng_);
@@ -137,7 +134,7 @@ RrtResult RrtPlanner::plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d
   result.stats.goal_valid = isValid(goal_W, field);
   const auto finish = [&](RrtStatus status) {
     result.status = status;
-    result.stats.solve_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (clock != nullptr) result.stats.solve_ms = core::msSince(*clock, t0_ns);
     if (!result.waypoints.empty()) result.stats.goal_distance_m = (result.waypoints.back() - goal_W).norm();
     return result;
   };
@@ -169,7 +166,7 @@ RrtResult RrtPlanner::plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d
   rrt->setup();
 
   const ob::PlannerStatus status =
-      rrt->solve(makeTermination(options_, t0, result.stats.iterations, result.stats.hit_time_cap));
+      rrt->solve(makeTermination(options_, clock, t0_ns, result.stats.iterations, result.stats.hit_time_cap));
   const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
   const bool approximate = status == ob::PlannerStatus::APPROXIMATE_SOLUTION;
   if ((!exact && !approximate) || !pdef->hasSolution()) return finish(RrtStatus::kFailed);

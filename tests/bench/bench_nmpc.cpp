@@ -19,6 +19,7 @@
 
 #include "aerobat/control/tvlqr.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/middleware/clock.hpp"
 #include "aerobat/model/airframe.hpp"
 #include "aerobat/model/integrator.hpp"
 #include "aerobat/model/linearization.hpp"
@@ -56,6 +57,9 @@ mapping::OccupancyGrid2D lCorridor() {
   }
   return grid;
 }
+
+/// What PlanResult::timings are read from (the planner reads no clock of its own).
+const aerobat::middleware::MonotonicClock kTimingClock;
 
 pl::NmpcOptions benchOptions() {
   pl::NmpcOptions o;
@@ -99,6 +103,7 @@ struct Recording {
         cy.request.command.held_input = trim.u;
         cy.request.goal_W = goal;
         cy.request.map = map;
+        cy.request.timing_clock = &kTimingClock;
         cy.previous = last;
         if (last) {
           cy.request.previous = last.get();

@@ -26,6 +26,18 @@ TEST(MonotonicClock, EpochShiftsRunTime) {
   EXPECT_LT(run, raw);  // far smaller than an absolute stamp
 }
 
+TEST(MonotonicClock, IsTheWallClockAlgorithmsAreHanded) {
+  MonotonicClock clock;
+  clock.setEpochNs(MonotonicClock::rawNs());
+  const core::WallClock& wall = clock;
+  const core::TimeNs before = clock.now();
+  const core::TimeNs t = wall.nowNs();
+  const core::TimeNs after = clock.now();
+  EXPECT_LE(before, t);  // the same time base as now()
+  EXPECT_LE(t, after);
+  EXPECT_GE(core::msSince(wall, before), 0.0);
+}
+
 TEST(SimClock, ReadsWhatWasSet) {
   SimClock clock;
   EXPECT_EQ(clock.now(), 0);

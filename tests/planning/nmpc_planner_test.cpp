@@ -11,6 +11,7 @@
 #include "aerobat/mapping/map_snapshot.hpp"
 #include "aerobat/model/integrator.hpp"
 #include "aerobat/planning/known_space.hpp"
+#include "stepping_clock.hpp"
 
 namespace aerobat::planning {
 namespace {
@@ -41,11 +42,11 @@ OccupancyGrid2D lCorridor() {
   return grid;
 }
 
+/// No budget clock is passed in these tests: iteration caps alone end the solves (the
+/// default wall-clock caps do nothing without a clock), so results are bit-identical.
 NmpcOptions deterministicOptions() {
   NmpcOptions o;
-  o.geometry.rrt.time_cap_ms = 0.0;  // iteration caps only: bit-identical
   o.geometry.rrt.max_iterations = 5000;
-  o.transcription.max_solve_ms = 0.0;
   return o;
 }
 
@@ -242,6 +243,56 @@ TEST_F(NmpcPlannerTest, FrontierIntersectionHorizonIsPushedAcrossTheFrontier) {
   EXPECT_GE(known.distance(end), need);
   EXPECT_LE((end - r.horizon.p_W.head<2>()).norm(), need + 0.1);  // pushed across, no further
   EXPECT_TRUE(r.feasible) << r.failure;
+}
+
+/// The caps a lockstep run used to zero in the mission: without a budget clock they do
+/// nothing, however small, and the cycle equals one planned with caps 0.
+TEST_F(NmpcPlannerTest, WithoutABudgetClockTheWallClockCapsDoNothing) {
+  NmpcOptions capped = deterministicOptions();
+  capped.geometry.rrt.time_cap_ms = 1e-6;
+  capped.transcription.max_solve_ms = 1e-6;
+  capped.rrt_attempts = 3;  // and the best-of-N tree budget
+  NmpcOptions uncapped = capped;
+  uncapped.geometry.rrt.time_cap_ms = 0.0;
+  uncapped.transcription.max_solve_ms = 0.0;
+  NmpcPlanner a(airframe_, capped, 7);
+  NmpcPlanner b(airframe_, uncapped, 7);
+  const PlanResult pa = a.plan(request({2.5, 2.5, 1.5}, 0.0));
+  const PlanResult pb = b.plan(request({2.5, 2.5, 1.5}, 0.0));
+  ASSERT_TRUE(pa.feasible) << pa.failure;
+  EXPECT_FALSE(pa.transcription.hit_time_cap);
+  ASSERT_EQ(pa.rrt_path.size(), pb.rrt_path.size());
+  for (std::size_t i = 0; i < pa.rrt_path.size(); ++i) EXPECT_EQ(pa.rrt_path[i], pb.rrt_path[i]);
+  ASSERT_EQ(pa.trajectory.x.size(), pb.trajectory.x.size());
+  for (std::size_t k = 0; k < pa.trajectory.x.size(); ++k) EXPECT_EQ(pa.trajectory.x[k], pb.trajectory.x[k]);
+  EXPECT_EQ(pa.timings.total_ms, 0.0);  // no timing clock either: nothing was read
+}
+
+/// A budget clock that runs fast (1 s per reading) ends the RRT at its first check, so the
+/// cycle fails there; with the RRT uncapped it ends the transcription before its first round.
+TEST_F(NmpcPlannerTest, ABudgetClockEndsTheSolvesEarly) {
+  NmpcOptions o = deterministicOptions();
+  o.geometry.rrt.time_cap_ms = 20.0;
+  o.transcription.max_solve_ms = 40.0;
+  NmpcPlanner rrt_capped(airframe_, o, 7);
+  const SteppingClock fast(core::kNsPerSec);
+  PlanRequest req = request({2.5, 2.5, 1.5}, 0.0);
+  req.budget_clock = &fast;
+  const PlanResult r1 = rrt_capped.plan(req);
+  EXPECT_FALSE(r1.feasible);
+  EXPECT_NE(r1.rrt_status, RrtStatus::kSolved);
+  EXPECT_EQ(r1.failure.rfind("rrt:", 0), 0U) << r1.failure;
+
+  o.geometry.rrt.time_cap_ms = 0.0;  // no RRT cap: the tree grows to its iteration cap
+  NmpcPlanner transcription_capped(airframe_, o, 7);
+  const SteppingClock timing(core::kNsPerMs);
+  req.timing_clock = &timing;
+  const PlanResult r2 = transcription_capped.plan(req);
+  EXPECT_EQ(r2.rrt_status, RrtStatus::kSolved);
+  EXPECT_FALSE(r2.feasible);
+  EXPECT_TRUE(r2.transcription.hit_time_cap);
+  EXPECT_EQ(r2.transcription.al_rounds, 0);
+  EXPECT_GT(r2.timings.total_ms, 0.0);  // the timings read the timing clock
 }
 
 }  // namespace

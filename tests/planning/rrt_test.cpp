@@ -9,6 +9,7 @@
 #include "aerobat/planning/g2cbs_smoother.hpp"
 #include "aerobat/planning/horizon_time_selector.hpp"
 #include "aerobat/planning/path_timed.hpp"
+#include "stepping_clock.hpp"
 
 namespace aerobat::planning {
 namespace {
@@ -32,8 +33,7 @@ OccupancyGrid2D lCorridor() {
 }
 
 RrtOptions testOptions() {
-  RrtOptions o;
-  o.time_cap_ms = 0.0;  // iteration cap only: deterministic on a loaded machine
+  RrtOptions o;  // the default time cap applies only with a clock: iteration cap only here
   o.max_iterations = 20000;
   return o;
 }
@@ -141,23 +141,46 @@ TEST_F(RrtPlannerTest, StartTooCloseToWallIsReported) {
   EXPECT_FALSE(res.usable());
 }
 
-TEST_F(RrtPlannerTest, TimeCapEndsSearchEvenWithHugeIterationCap) {
+TEST_F(RrtPlannerTest, TimeCapOnTheClockPassedEndsSearchEvenWithHugeIterationCap) {
   RrtOptions opt;
   opt.time_cap_ms = 5.0;
   opt.max_iterations = 100'000'000;
   RrtPlanner planner(opt, 5);
-  const RrtResult res = planner.plan(kStart, Eigen::Vector3d(8.0, 8.0, 1.5), *map_);  // unreachable
+  const SteppingClock clock(core::kNsPerMs);  // 1 ms per reading
+  const RrtResult res = planner.plan(kStart, Eigen::Vector3d(8.0, 8.0, 1.5), *map_, &clock);  // unreachable
   EXPECT_TRUE(res.stats.hit_time_cap);
   EXPECT_NE(res.status, RrtStatus::kSolved);
+  // Read once at the start, then once per check: the 5 ms cap ends the search at the 5th.
+  EXPECT_EQ(res.stats.iterations, 5U);
+  EXPECT_GT(res.stats.solve_ms, 5.0);
+}
+
+TEST_F(RrtPlannerTest, WithoutAClockOnlyTheIterationCapEndsTheSearch) {
+  RrtOptions capped = testOptions();
+  capped.time_cap_ms = 1e-6;  // would expire at once on any clock
+  RrtOptions uncapped = testOptions();
+  uncapped.time_cap_ms = 0.0;
+  RrtPlanner a(capped, 8);
+  RrtPlanner b(uncapped, 8);
+  for (const Eigen::Vector3d& goal : {kGoal, Eigen::Vector3d(8.0, 8.0, 1.5)}) {  // reachable, unreachable
+    const RrtResult ra = a.plan(kStart, goal, *map_);
+    const RrtResult rb = b.plan(kStart, goal, *map_);
+    EXPECT_FALSE(ra.stats.hit_time_cap);
+    EXPECT_EQ(ra.status, rb.status);
+    EXPECT_EQ(ra.stats.iterations, rb.stats.iterations);
+    ASSERT_EQ(ra.waypoints.size(), rb.waypoints.size());
+    for (std::size_t i = 0; i < ra.waypoints.size(); ++i) EXPECT_EQ(ra.waypoints[i], rb.waypoints[i]);
+    EXPECT_EQ(ra.stats.solve_ms, 0.0);  // no clock read
+  }
+  EXPECT_GT(a.plan(kStart, Eigen::Vector3d(8.0, 8.0, 1.5), *map_).stats.iterations,
+            static_cast<std::uint64_t>(capped.max_iterations));
 }
 
 
 // One planning cycle's geometric front half, in the order the planning task calls it.
 TEST_F(RrtPlannerTest, PipelineFeedsAHorizonPointInFreeSpace) {
   const PlanningOptions opt;
-  RrtOptions rrt_opt = opt.rrt;
-  rrt_opt.time_cap_ms = 0.0;
-  RrtPlanner planner(rrt_opt, 11);
+  RrtPlanner planner(opt.rrt, 11);  // no clock: iteration cap only
   const RrtResult rrt = planner.plan(kStart, kGoal, *map_);
   ASSERT_EQ(rrt.status, RrtStatus::kSolved);
   const SmoothedPath smooth = G2cbsSmoother(opt.smoothing).smooth(rrt.waypoints);

@@ -12,6 +12,7 @@
 #include "aerobat/model/airframe.hpp"
 #include "aerobat/model/integrator.hpp"
 #include "aerobat/model/trim.hpp"
+#include "stepping_clock.hpp"
 
 namespace aerobat::planning {
 namespace {
@@ -267,14 +268,39 @@ TEST_F(TranscriptionTest, WarmStartsShiftThePreviousSolutionAndAreNoSlowerThanCo
   EXPECT_LE(warm_total, cold_total);
 }
 
-TEST_F(TranscriptionTest, WallClockCapEndsTheSolveAndIsReported) {
+TEST_F(TranscriptionTest, WallClockCapOnTheClockPassedEndsTheSolveAndIsReported) {
   TranscriptionOptions o = options_;
-  o.max_solve_ms = 1e-6;  // expires before the first round
+  o.max_solve_ms = 5.0;
   DirectTranscription dt(dyn_, o);
-  const TranscriptionResult r = dt.solve(problem({35, 10, 1.5}, 0.0, *open_));
+  const SteppingClock clock(10 * core::kNsPerMs);  // the cap has passed at the first look
+  const TranscriptionResult r = dt.solve(problem({35, 10, 1.5}, 0.0, *open_), nullptr, &clock);
   EXPECT_FALSE(r.feasible);
   EXPECT_TRUE(r.stats.hit_time_cap);
-  EXPECT_LT(r.stats.al_rounds, o.al_rounds);
+  EXPECT_EQ(r.stats.al_rounds, 0);
+  EXPECT_GT(r.stats.solve_ms, 5.0);
+}
+
+TEST_F(TranscriptionTest, WithoutAClockTheWallClockCapDoesNothing) {
+  TranscriptionOptions capped = options_;
+  capped.max_solve_ms = 1e-6;  // would expire before the first round on any clock
+  TranscriptionOptions uncapped = options_;
+  uncapped.max_solve_ms = 0.0;
+  DirectTranscription a(dyn_, capped);
+  DirectTranscription b(dyn_, uncapped);
+  TranscriptionProblem p = problem({11, 10, 1.5}, 0.0, *open_);
+  p.guide_duration_s = 1.3;  // a wrong duration: the solver has to work (see above)
+  const TranscriptionResult ra = a.solve(p);
+  const TranscriptionResult rb = b.solve(p);
+  EXPECT_TRUE(ra.feasible) << ra.stats.message;
+  EXPECT_FALSE(ra.stats.hit_time_cap);
+  EXPECT_GT(ra.stats.iterations, 0);
+  EXPECT_EQ(ra.stats.iterations, rb.stats.iterations);
+  ASSERT_EQ(ra.trajectory.x.size(), rb.trajectory.x.size());
+  for (std::size_t k = 0; k < ra.trajectory.x.size(); ++k) {
+    EXPECT_EQ(ra.trajectory.x[k], rb.trajectory.x[k]);
+    EXPECT_EQ(ra.trajectory.u[k], rb.trajectory.u[k]);
+  }
+  EXPECT_EQ(ra.stats.solve_ms, 0.0);  // no clock read
 }
 
 TEST(TranscriptionOptions, ReadsItsKeysAndRejectsBadValues) {

@@ -28,8 +28,10 @@
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/sim_true_world.hpp"
+#include "aerobat/core/wall_clock.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_predictor.hpp"
+#include "aerobat/middleware/clock.hpp"
 #include "aerobat/middleware/task.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
 
@@ -37,7 +39,9 @@ namespace aerobat::apps {
 
 class PlanningTask final : public middleware::Task {
  public:
-  PlanningTask(const Mission& mission, Channels& channels);
+  /// `budget_clock`: the clock the planner's wall-clock caps run on (real time); null
+  /// (lockstep) = iteration caps only, so a seed gives bit-identical runs. Must outlive the task.
+  PlanningTask(const Mission& mission, Channels& channels, const core::WallClock* budget_clock);
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
 
@@ -45,6 +49,8 @@ class PlanningTask final : public middleware::Task {
   const Mission& mission_;
   Channels& ch_;
   planning::NmpcPlanner planner_;
+  const core::WallClock* budget_clock_;
+  middleware::MonotonicClock timing_clock_;  ///< the per-phase timings of the plan log
   MapPtr map_;
   std::unique_ptr<planning::PlanResult> last_;        ///< previous cycle (warm start)
   PolicyPtr in_use_;                                   ///< newest policy handed to control

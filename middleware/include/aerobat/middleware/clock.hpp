@@ -9,6 +9,7 @@
 #include <ctime>
 
 #include "aerobat/core/time.hpp"
+#include "aerobat/core/wall_clock.hpp"
 
 namespace aerobat::middleware {
 
@@ -22,8 +23,9 @@ class Clock {
 
 /// CLOCK_MONOTONIC, shifted by an epoch: now() = monotonic - epoch. With epoch 0 it reads
 /// raw CLOCK_MONOTONIC stamps; the realtime executor sets its epoch at the start of a run so
-/// that run time starts near 0.
-class MonotonicClock final : public Clock {
+/// that run time starts near 0. Also the core::WallClock an algorithm with a time budget is
+/// handed (the planner's caps and timings): nowNs() = now().
+class MonotonicClock final : public Clock, public core::WallClock {
   static_assert(std::atomic<core::TimeNs>::is_always_lock_free);
 
  public:
@@ -32,6 +34,7 @@ class MonotonicClock final : public Clock {
   [[nodiscard]] core::TimeNs now() const noexcept override {
     return rawNs() - epoch_ns_.load(std::memory_order_relaxed);
   }
+  [[nodiscard]] core::TimeNs nowNs() const noexcept override { return now(); }
   /// Absolute CLOCK_MONOTONIC epoch of this clock. Any thread.
   [[nodiscard]] core::TimeNs epochNs() const noexcept { return epoch_ns_.load(std::memory_order_relaxed); }
   /// Owner only, before other threads read the clock (thread start publishes it).

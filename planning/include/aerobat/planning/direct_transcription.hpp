@@ -35,9 +35,10 @@
 /// - Linear solver: SPARSE_NORMAL_CHOLESKY (SuiteSparse), measured against Eigen's sparse
 ///   Cholesky and DENSE_NORMAL_CHOLESKY / DENSE_QR in tests/bench/bench_nmpc.cpp.
 ///
-/// Determinism: single-threaded Ceres with iteration caps only (max_solve_ms = 0) gives the
-/// same result for the same inputs, bit for bit. With max_solve_ms > 0 the wall clock can end
-/// a solve early (statistics say so).
+/// Determinism: single-threaded Ceres with iteration caps only gives the same result for the
+/// same inputs, bit for bit. The wall-clock cap max_solve_ms (> 0) applies only with a clock
+/// passed to solve(), which can then end a solve early (statistics say so); without one
+/// (lockstep) iteration caps alone end it, and Ceres gets no time limit either.
 
 #include <memory>
 #include <string>
@@ -48,6 +49,7 @@
 #include "aerobat/core/time.hpp"
 #include "aerobat/core/trajectory.hpp"
 #include "aerobat/core/vehicle_state.hpp"
+#include "aerobat/core/wall_clock.hpp"
 #include "aerobat/mapping/distance_field.hpp"
 #include "aerobat/model/fixed_wing_dynamics.hpp"
 #include "aerobat/planning/transcription_options.hpp"
@@ -71,13 +73,13 @@ struct TranscriptionProblem {
 struct TranscriptionStats {
   int al_rounds = 0;          ///< augmented-Lagrangian rounds run
   int iterations = 0;         ///< LM iterations summed over the rounds
-  double solve_ms = 0.0;      ///< wall time of solve() (statistics only)
+  double solve_ms = 0.0;      ///< time of solve() on the clock passed (0 without one; statistics only)
   double max_defect = 0.0;    ///< largest scaled HS defect of the result
   double max_violation_m = 0.0;  ///< largest obstacle / floor / ceiling violation of the result
   double max_bound = 0.0;        ///< largest bound / box violation, scaled like the defects
   double h_s = 0.0;           ///< knot spacing of the result
   bool warm_started = false;  ///< seeded from a previous solution
-  bool hit_time_cap = false;  ///< max_solve_ms ended the solve
+  bool hit_time_cap = false;  ///< max_solve_ms ended the solve (only with a clock)
   std::string message;        ///< why it is infeasible (empty when feasible)
 };
 
@@ -99,9 +101,11 @@ class DirectTranscription {
   /// Solve `problem`. With `warm_start` (non-empty, and options.warm_start) the seed is that
   /// trajectory resampled on the new knot grid t_start + k h_prev (extrapolated by integrating
   /// its last input past its end), its initial-state gap to x_i blended out linearly;
-  /// otherwise the seed interpolates x_i → x_f along the guide.
+  /// otherwise the seed interpolates x_i → x_f along the guide. With `clock`, max_solve_ms
+  /// (> 0) caps the solve on it (see the file comment).
   [[nodiscard]] TranscriptionResult solve(const TranscriptionProblem& problem,
-                                          const core::Trajectory* warm_start = nullptr);
+                                          const core::Trajectory* warm_start = nullptr,
+                                          const core::WallClock* clock = nullptr);
 
   /// The r of d(p) ≥ r in use (options or the airframe's collision radius).
   [[nodiscard]] double obstacleRadius() const noexcept;

@@ -41,16 +41,20 @@
 /// solved path (then the approximate one closest to the goal) picks the exit that leads on.
 /// Through unknown space every exit looks about as short (straight lines through unseen
 /// rock), so the comparison weights the unknown stretches (rrt_unknown_weight): of two ways
-/// on, the one that runs longer through space already seen free wins. With a wall-clock cap
-/// (rrt_time_cap_ms > 0, real time) a further tree starts only while the trees so far took
-/// less than that cap, so the phase stays under about twice one tree's cap.
+/// on, the one that runs longer through space already seen free wins. With a budget clock
+/// (PlanRequest::budget_clock, real time) and rrt_time_cap_ms > 0 a further tree starts only
+/// while the trees so far took less than that cap, so the phase stays under about twice one
+/// tree's cap.
 ///
 /// Known space (PlanRequest::known_field, the frontier methods): the RRT still plans through
 /// unknown space as free — it only chooses the way on and so the frontier — but the
 /// transcription, its end box and the horizon point live in the known-space field.
 ///
-/// Determinism: the RRT draws from its own stream of the run seed; with rrt_time_cap_ms = 0
-/// and max_solve_ms = 0 the same sequence of requests to planners built with the same seed
+/// Time budgets: the planner reads no clock of its own. The wall-clock caps (rrt_time_cap_ms,
+/// max_solve_ms, the best-of-N tree budget) apply only with PlanRequest::budget_clock, the
+/// per-phase timings read PlanRequest::timing_clock. Determinism: the RRT draws from its own
+/// stream of the run seed; without a budget clock (what lockstep passes) iteration caps alone
+/// end every solve, and the same sequence of requests to planners built with the same seed
 /// gives bit-identical results (the per-phase timings aside).
 /// Thread safety: one instance per planning task, called from that task's thread only.
 
@@ -67,6 +71,7 @@
 #include "aerobat/core/config.hpp"
 #include "aerobat/core/time.hpp"
 #include "aerobat/core/trajectory.hpp"
+#include "aerobat/core/wall_clock.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
 #include "aerobat/model/airframe.hpp"
 #include "aerobat/model/fixed_wing_dynamics.hpp"
@@ -120,7 +125,8 @@ struct NmpcOptions {
   [[nodiscard]] std::string describe() const;
 };
 
-/// Wall time of each phase of one cycle, ms (statistics only; nothing branches on them).
+/// Time of each phase of one cycle on PlanRequest::timing_clock, ms (0 without one;
+/// statistics only, nothing branches on them).
 struct PlanTimings {
   double predict_ms = 0.0;
   double rrt_ms = 0.0;
@@ -178,6 +184,11 @@ struct PlanRequest {
   /// trajectory stays where the sensor has seen free space (thesis §6.4.1). The RRT keeps
   /// `map`'s field. Null: `map`'s field throughout. Must outlive plan().
   const mapping::DistanceField2D* known_field = nullptr;
+  /// The clock the wall-clock caps run on (rrt_time_cap_ms, max_solve_ms, the best-of-N
+  /// budget): real time passes one; null (lockstep) = no wall-clock caps, only iteration caps.
+  const core::WallClock* budget_clock = nullptr;
+  /// The clock PlanResult::timings read; null = timings 0. Never decides anything.
+  const core::WallClock* timing_clock = nullptr;
 };
 
 class NmpcPlanner {

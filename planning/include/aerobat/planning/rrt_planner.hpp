@@ -11,8 +11,8 @@
 /// the space's sampler allocator), the RRT's goal-bias coin (RRT::rng_) and the
 /// PathSimplifier's RNG. Two planners built with the same seed give the same sequence of
 /// plans for the same problems, within one process and across runs, as long as the
-/// iteration cap (not the wall-clock time cap) ends each solve — set rrt_time_cap_ms to 0 for
-/// bit-identical lockstep runs. (OMPL's GNAT nearest-neighbour structure picks pivots with
+/// iteration cap (not the wall-clock time cap) ends each solve: the time cap applies only
+/// with a clock passed to plan(), and lockstep runs pass none. (OMPL's GNAT nearest-neighbour structure picks pivots with
 /// its own unseeded RNG, but its queries are exact, so results do not depend on them.)
 
 #include <cstdint>
@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "aerobat/core/random.hpp"
+#include "aerobat/core/wall_clock.hpp"
 #include "aerobat/mapping/distance_field.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
 #include "aerobat/planning/planning_options.hpp"
@@ -39,11 +40,11 @@ const char* rrtStatusName(RrtStatus s) noexcept;
 
 struct RrtStats {
   std::uint64_t iterations = 0;   ///< RRT loop iterations (termination-condition checks)
-  double solve_ms = 0.0;          ///< wall time of tree growth + simplification (statistics only)
+  double solve_ms = 0.0;          ///< tree growth + simplification on the clock passed (0 without one; statistics only)
   std::size_t raw_waypoints = 0;  ///< before simplification
   double goal_distance_m = 0.0;   ///< distance from the last waypoint to the goal
   bool goal_valid = false;        ///< the goal itself satisfies the clearance and z band
-  bool hit_time_cap = false;      ///< the wall-clock cap, not the iteration cap, ended the search
+  bool hit_time_cap = false;      ///< the wall-clock cap (with a clock), not the iteration cap, ended the search
 };
 
 struct RrtResult {
@@ -64,11 +65,13 @@ class RrtPlanner {
   RrtPlanner(const RrtOptions& options, std::uint64_t seed);
 
   /// Plan from `start_W` to `goal_W` in `field` (x, y bounds = the field's grid, z = band).
+  /// With `clock`, rrt_time_cap_ms (> 0) ends the search once that much time has passed on
+  /// it; without one only the iteration cap does (bit-identical runs).
   [[nodiscard]] RrtResult plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
-                               const mapping::DistanceField2D& field);
+                               const mapping::DistanceField2D& field, const core::WallClock* clock = nullptr);
   [[nodiscard]] RrtResult plan(const Eigen::Vector3d& start_W, const Eigen::Vector3d& goal_W,
-                               const mapping::MapSnapshot& map) {
-    return plan(start_W, goal_W, map.distanceField());
+                               const mapping::MapSnapshot& map, const core::WallClock* clock = nullptr) {
+    return plan(start_W, goal_W, map.distanceField(), clock);
   }
 
   /// The validity test the planner applies to states (clearance ≥ radius + edge margin, z band).

@@ -65,7 +65,7 @@ struct TranscriptionOptions {
   double obstacle_tolerance_m = 0.01;  ///< max obstacle / floor / ceiling violation for feasible
   int max_iterations = 15;  ///< Ceres (LM) iterations per augmented-Lagrangian round (measured)
   int al_rounds = 4;        ///< augmented-Lagrangian rounds
-  double max_solve_ms = 0.0;  ///< wall-clock cap on one solve; 0 = none (bit-identical lockstep runs)
+  double max_solve_ms = 0.0;  ///< wall-clock cap on one solve; 0 = none; applies only with a clock (lockstep passes none)
   bool warm_start = true;     ///< seed from the previous solution shifted in time
 
   // Code defaults, not in the YAML (documented for tests and benchmarks):
