@@ -76,6 +76,8 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
                                                   o_.nmpc.known_space_footprint_m));
     req.known_field = &*known_field;
   }
+  req.budget_clock = o_.budget_clock;
+  req.timing_clock = &timing_clock_;
   req.previous = last_.get();
   req.command.policy = in_use_ ? in_use_.get() : nullptr;
   req.command.held_input = o_.u_trim;

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "aerobat/apps/stack.hpp"
+#include "aerobat/middleware/clock.hpp"
 #include "aerobat/middleware/make_executor.hpp"
 
 #include <opencv2/core/utility.hpp>
@@ -83,17 +84,12 @@ TimingHistogram histogramOf(const middleware::LatencyHistogram& h) {
 
 }  // namespace
 
-RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog* log_out) {
-  Mission lockstep_copy;
-  const bool lockstep = args.clock == core::ClockKind::kLockstep;
-  if (lockstep) {
-    // Virtual time: wall-clock caps would make results depend on the machine's load. Iteration
-    // caps alone end the solves, so one seed gives bit-identical runs.
-    lockstep_copy = mission_in;
-    lockstep_copy.nmpc.geometry.rrt.time_cap_ms = 0.0;
-    lockstep_copy.nmpc.transcription.max_solve_ms = 0.0;
-  }
-  const Mission& mission = lockstep ? lockstep_copy : mission_in;
+RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* log_out) {
+  // The planner's wall-clock caps run on this clock in real time. Virtual time passes none:
+  // caps would make results depend on the machine's load; iteration caps alone end the
+  // solves, so one seed gives bit-identical runs.
+  const middleware::MonotonicClock wall_clock;
+  const core::WallClock* planning_budget = args.clock == core::ClockKind::kLockstep ? nullptr : &wall_clock;
   // OpenCV's parallel_for_ pool (KLT in the estimator's front end, StereoBM in mapping) would
   // spread each call over worker threads the runtime does not own: unpinned, not SCHED_FIFO,
   // landing on the core of the 100 Hz loop. Image work runs sequentially in the calling task's
@@ -107,7 +103,8 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
       buildStack(mission, StackEnv{.executor = *executor,
                                    .request_stop = [&executor] { executor->requestStop(); },
                                    .dds = std::move(dds),
-                                   .quiet = args.quiet});
+                                   .quiet = args.quiet,
+                                   .planning_budget = planning_budget});
   TelemetryTask& telemetry = *stack->telemetry;
   if (dds_failed) {
     core::Event e;

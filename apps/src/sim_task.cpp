@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "aerobat/sim/integrator.hpp"
+#include "aerobat/model/integrator.hpp"
 
 namespace aerobat::apps {
 
@@ -40,8 +40,8 @@ void SimTask::step(core::TimeNs t_release_ns) {
     const double dt = core::nsToSeconds(t_release_ns - t_last_ns_);
     // The command that was visible over the last interval (zero-order hold).
     const auto cmd = ports_.command.read();
-    if (cmd.generation > 0) u_ = sim::clampInput(o_.airframe, cmd.value.u);
-    x_ = sim::rk4Step(dynamics_, x_, u_, dt, o_.substeps);
+    if (cmd.generation > 0) u_ = model::clampInput(o_.airframe, cmd.value.u);
+    x_ = model::rk4Step(dynamics_, x_, u_, dt, o_.substeps);
   }
   t_last_ns_ = t_release_ns;
   ++cycle_;

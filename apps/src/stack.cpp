@@ -2,9 +2,10 @@
 
 #include <cmath>
 
+#include "aerobat/apps/sim_true_world.hpp"
 #include "aerobat/core/random.hpp"
-#include "aerobat/planning/linearization.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/linearization.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
 
 namespace aerobat::apps {
 
@@ -69,33 +70,38 @@ MappingTask::Options mappingOptions(const Mission& m) {
   return o;
 }
 
-PlanningTask::Options planningOptions(const Mission& m) {
+PlanningTask::Options planningOptions(const Mission& m, const core::WallClock* budget_clock) {
   PlanningTask::Options o{.airframe = m.airframe,
                           .nmpc = m.nmpc,
                           .seed = m.seed,
                           .goal_W = m.goal.position_W,
                           .prediction_s = m.prediction_s,
+                          .true_world = nullptr,
                           .predictor = nullptr,
+                          .budget_clock = budget_clock,
                           .u_trim = m.trim.u,
                           .input_limits = m.input_limits,
                           .control_period_s = 1.0 / m.task("control").rateHz()};
   if (m.prediction_s > 0.0) {
-    // Perfect map prediction simulates the sensor against the true world (thesis §6.4.2).
-    const auto sensor =
-        m.sensor == SensorKind::kStereo ? mapping::PredictionSensor::kStereo : mapping::PredictionSensor::kLidar;
-    o.predictor =
-        std::make_unique<mapping::MapPredictor>(*m.world, m.mapping.predictorOptions(sensor, m.lidar, m.camera));
+    // Perfect map prediction simulates the sensor against the true world (thesis §6.4.2): the
+    // one way the true world reaches an algorithm module, through the app's view of the sim.
+    const bool stereo = m.sensor == SensorKind::kStereo;
+    const auto sensor = stereo ? mapping::PredictionSensor::kStereo : mapping::PredictionSensor::kLidar;
+    o.true_world = std::make_unique<SimTrueWorld>(*m.world, m.lidar);
+    o.predictor = std::make_unique<mapping::MapPredictor>(
+        *o.true_world,
+        m.mapping.predictorOptions(sensor, stereo ? m.camera.rate_hz : m.lidar.rate_hz, m.camera.geometry));
   }
   return o;
 }
 
 ControlTask::Options controlOptions(const Mission& m) {
   // The hold's gain, once, before any thread starts (the CARE solve takes milliseconds).
-  const sim::FixedWingDynamics dynamics(m.airframe);
+  const model::FixedWingDynamics dynamics(m.airframe);
   control::StateMatrix A;
   control::InputMatrix B;
   core::StateVector f;
-  planning::linearize(dynamics, m.trim.x, m.trim.u, A, B, &f);
+  model::linearize(dynamics, m.trim.x, m.trim.u, A, B, &f);
   const control::LevelFlightHoldOptions hold{.x_trim = m.trim.x,
                                              .u_trim = m.trim.u,
                                              .trim_ok = m.trim.success,
@@ -168,7 +174,7 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
           .to_telemetry = w.writer(ch.map_to_telemetry, "mapping"),
       });
 
-  s->planning = std::make_unique<PlanningTask>(m.task("planning"), planningOptions(m),
+  s->planning = std::make_unique<PlanningTask>(m.task("planning"), planningOptions(m, env.planning_budget),
                                                PlanningTask::Ports{
                                                    .map = w.reader(ch.map_to_planning, "planning"),
                                                    .estimate = w.reader(ch.estimate_to_planning, "planning"),

@@ -11,15 +11,10 @@ namespace {
 /// Moves an exact face hit into the wall cell (see OctomapMapper::insertLidarScan).
 constexpr double kFaceNudgeM = 1e-3;
 
-sim::LidarOptions noiseless(sim::LidarOptions o) {
-  o.range_noise_sigma = 0.0;  // a perfect prediction
-  return o;
-}
-
 }  // namespace
 
-MapPredictor::MapPredictor(const sim::World& world, const MapPredictorOptions& options)
-    : world_(world), options_(options), lidar_(world, noiseless(options.lidar), 0) {
+MapPredictor::MapPredictor(TrueWorldView& world, const MapPredictorOptions& options)
+    : world_(world), options_(options) {
   if (options_.sensor == PredictionSensor::kStereo) {
     if (options_.stereo_rays < 2) throw std::invalid_argument("MapPredictorOptions: stereo_rays must be >= 2");
     if (!(options_.stereo_max_depth_m > 0.0)) {
@@ -29,10 +24,6 @@ MapPredictor::MapPredictor(const sim::World& world, const MapPredictorOptions& o
       throw std::invalid_argument("MapPredictorOptions: camera.hfov_rad must be in (0, 3.1)");
     }
   }
-}
-
-double MapPredictor::sensorRateHz() const noexcept {
-  return options_.sensor == PredictionSensor::kLidar ? options_.lidar.rate_hz : options_.camera.rate_hz;
 }
 
 std::vector<SensorPose> MapPredictor::samplePoses(const std::function<SensorPose(double)>& pose_at,
@@ -53,7 +44,7 @@ PredictionStats MapPredictor::predict(const OccupancyGrid2D& current, std::span<
     ++stats.poses;
     const Eigen::Vector2d o = pose.p_W.head<2>();
     if (options_.sensor == PredictionSensor::kLidar) {
-      lidar_.scan(0, pose.p_W, pose.yaw, scan_);
+      world_.lidarScan(pose.p_W, pose.yaw, scan_);
       for (int k = 0; k < scan_.beam_count; ++k) {
         const double a = pose.yaw + scan_.angle_min + k * scan_.angle_increment;
         const Eigen::Vector2d dir(std::cos(a), std::sin(a));
@@ -69,8 +60,8 @@ PredictionStats MapPredictor::predict(const OccupancyGrid2D& current, std::span<
         const double off = fov * (static_cast<double>(k) / (n - 1) - 0.5);
         const double range = options_.stereo_max_depth_m / std::cos(off);  // depth limit along the optical axis
         const Eigen::Vector2d dir(std::cos(pose.yaw + off), std::sin(pose.yaw + off));
-        const sim::RayHit2D h = world_.raycast2D(o, dir, range);
-        stats.cells_revealed += traceRay(o, o + (h.hit ? h.distance + kFaceNudgeM : range) * dir, h.hit, predicted);
+        const TrueRayHit h = world_.raycast2D(o, dir, range);
+        stats.cells_revealed += traceRay(o, o + (h.hit ? h.distance_m + kFaceNudgeM : range) * dir, h.hit, predicted);
         ++stats.rays;
       }
     }

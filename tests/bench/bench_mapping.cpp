@@ -25,12 +25,13 @@
 #include <octomap/OcTree.h>
 #include <opencv2/core.hpp>
 
+#include "aerobat/apps/sim_true_world.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_predictor.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
 #include "aerobat/mapping/stereo_reconstruction.hpp"
-#include "aerobat/sim/camera_rig.hpp"
+#include "aerobat/model/camera_rig.hpp"
 #include "aerobat/sim/lidar_model.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
 #include "aerobat/sim/world.hpp"
@@ -123,7 +124,7 @@ const std::vector<PosedScan>& scans() {
 /// A frame with the left camera pose it was rendered from (a frame carries none).
 struct PosedFrame {
   std::shared_ptr<core::StereoFrame> frame;
-  sim::CameraPose cam;
+  model::CameraPose cam;
 };
 
 /// Stereo frames along the flight, 0.3 m apart (at 5 m/s the camera's 30 Hz gives 0.17 m).
@@ -131,7 +132,7 @@ const std::vector<PosedFrame>& frames() {
   static const std::vector<PosedFrame> f = [] {
     sim::StereoCamera cam(hallway(), sim::CameraOptions{}, 1);
     std::vector<PosedFrame> out;
-    for (const Pose& p : flight(0.3)) out.push_back({cam.render(0, p.p, p.yaw), sim::StereoRig::leftPose(p.p, p.yaw)});
+    for (const Pose& p : flight(0.3)) out.push_back({cam.render(0, p.p, p.yaw), model::StereoRig::leftPose(p.p, p.yaw)});
     return out;
   }();
   return f;
@@ -231,7 +232,7 @@ void BM_StereoFrameUpdate(benchmark::State& state) {
       state.ResumeTiming();
     }
     const core::StereoFrame& frame = *f[i].frame;
-    const sim::CameraPose& cam = f[i++].cam;
+    const model::CameraPose& cam = f[i++].cam;
     // The disparity alone (the same matching process() runs first), to split the stages.
     const auto t0 = Clock::now();
     (void)rec.computeDisparity(frame, cam.R_CtoW, disparity);
@@ -291,7 +292,7 @@ void BM_StereoRawInsertPointCloud(benchmark::State& state) {
       state.ResumeTiming();
     }
     const core::StereoFrame& frame = *f[i].frame;
-    const sim::CameraPose& cam = f[i++].cam;
+    const model::CameraPose& cam = f[i++].cam;
     const auto t0 = Clock::now();
     (void)rec.rawCloud(frame, cam.R_CtoW, cam.p_CinW, raw);
     pc.clear();
@@ -333,7 +334,7 @@ void BM_StereoDisparityAccuracy(benchmark::State& state) {
   for (auto _ : state) {
     const std::size_t k = i++ % fs.size();
     const auto t0 = Clock::now();
-    (void)rec.computeDisparity(*fs[k], sim::StereoRig::leftPose(all[4 * k].p, all[4 * k].yaw).R_CtoW, d);
+    (void)rec.computeDisparity(*fs[k], model::StereoRig::leftPose(all[4 * k].p, all[4 * k].yaw).R_CtoW, d);
     lat.add(Clock::now() - t0);
     if (i > fs.size()) continue;  // accuracy once per frame
     state.PauseTiming();
@@ -401,8 +402,11 @@ void BM_MapPrediction(benchmark::State& state) {
   Pose v;
   const mapping::OccupancyGrid2D grid = observedMap(0.5, &v);
   mapping::MapPredictorOptions o;
-  o.sensor = state.range(0) == 0 ? mapping::PredictionSensor::kLidar : mapping::PredictionSensor::kStereo;
-  mapping::MapPredictor predictor(hallway(), o);
+  const bool stereo = state.range(0) != 0;
+  o.sensor = stereo ? mapping::PredictionSensor::kStereo : mapping::PredictionSensor::kLidar;
+  o.sensor_rate_hz = stereo ? sim::CameraOptions{}.rate_hz : sim::LidarOptions{}.rate_hz;
+  apps::SimTrueWorld view(hallway(), sim::LidarOptions{});
+  mapping::MapPredictor predictor(view, o);
   const Eigen::Vector3d dir(std::cos(v.yaw), std::sin(v.yaw), 0.0);
   const auto poses = mapping::MapPredictor::samplePoses(
       [&](double t) { return mapping::SensorPose{v.p + 5.0 * t * dir, v.yaw}; }, 0.1, predictor.sensorRateHz());

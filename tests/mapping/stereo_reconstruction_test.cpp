@@ -9,7 +9,7 @@
 
 #include "../sim/test_worlds.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
-#include "aerobat/sim/camera_rig.hpp"
+#include "aerobat/model/camera_rig.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
 
 namespace aerobat::mapping {
@@ -23,7 +23,7 @@ struct Pose {
 /// Hallway poses: the start, short of the first corner looking into it, facing walls
 /// obliquely, slightly low and high, and flying back.
 /// The rendered frame's left camera pose (frames carry none: the caller knows where it rendered).
-sim::CameraPose leftCam(const Eigen::Vector3d& p, double yaw) { return sim::StereoRig::leftPose(p, yaw); }
+model::CameraPose leftCam(const Eigen::Vector3d& p, double yaw) { return model::StereoRig::leftPose(p, yaw); }
 
 std::vector<Pose> hallwayPoses() {
   return {{{8.0, 9.6, 1.5}, 0.0},   {{27.0, 9.6, 1.5}, 0.5},  {{31.6, 20.0, 1.4}, 2.3},
@@ -136,7 +136,7 @@ TEST(StereoReconstruction, FrameOfAWallGivesOccupiedCellsOnTheWall) {
   const sim::World world = room(100, 60);  // 10 m × 6 m; east wall cells ix 99 (x in [9.9, 10))
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {7.0, 3.0, 1.5}, 0.0);
-  const sim::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
+  const model::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
   StereoReconstruction rec;
   StereoCloud cloud;
   ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, cloud));
@@ -169,7 +169,7 @@ TEST(StereoReconstruction, HallwayFramesMapTheWallsAndLittleElse) {
   MapCheck total;
   for (const Pose& pose : hallwayPoses()) {
     const auto frame = cam.render(0, pose.p, pose.yaw);
-    const sim::CameraPose c = leftCam(pose.p, pose.yaw);
+    const model::CameraPose c = leftCam(pose.p, pose.yaw);
     StereoCloud cloud;
     ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, cloud));
     OctomapMapper mapper;
@@ -189,7 +189,7 @@ TEST(StereoReconstruction, UsesThePoseItIsGiven) {
   const sim::World world = room(100, 60);
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {7.0, 3.0, 1.5}, 0.0);
-  const sim::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
+  const model::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
   StereoReconstruction rec;
   StereoCloud truth_pose;
   StereoCloud shifted;
@@ -213,7 +213,7 @@ TEST(StereoReconstruction, FarWallsOnlyCarveFreeSpace) {
   const sim::World world = room(300, 40);  // 30 m × 4 m corridor
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {2.0, 2.0, 1.5}, 0.0);
-  const sim::CameraPose c = leftCam({2.0, 2.0, 1.5}, 0.0);
+  const model::CameraPose c = leftCam({2.0, 2.0, 1.5}, 0.0);
   StereoReconstruction rec;  // max depth 5 m
   StereoCloud cloud;
   ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, cloud));
@@ -236,7 +236,7 @@ TEST(StereoReconstruction, RawCloudKeepsEveryValidDisparity) {
   const sim::World world = room(100, 60);
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {7.0, 3.0, 1.5}, 0.0);
-  const sim::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
+  const model::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
   StereoReconstruction rec;
   StereoCloud cloud;
   ASSERT_TRUE(rec.process(*frame, c.R_CtoW, c.p_CinW, cloud));
@@ -250,7 +250,7 @@ TEST(StereoReconstruction, RowBandFollowsTheCameraPitch) {
   const sim::World world = room(100, 60);
   sim::StereoCamera cam(world, sim::CameraOptions{}, 5);
   const auto frame = cam.render(0, {7.0, 3.0, 1.5}, 0.0);
-  const sim::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
+  const model::CameraPose c = leftCam({7.0, 3.0, 1.5}, 0.0);
   StereoReconstruction rec;
   DisparityImage level;
   ASSERT_TRUE(rec.computeDisparity(*frame, c.R_CtoW, level));

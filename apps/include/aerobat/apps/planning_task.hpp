@@ -26,8 +26,11 @@
 #include <memory>
 
 #include "aerobat/apps/channels.hpp"
+#include "aerobat/core/wall_clock.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_predictor.hpp"
+#include "aerobat/mapping/true_world_view.hpp"
+#include "aerobat/middleware/clock.hpp"
 #include "aerobat/middleware/task.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
 
@@ -36,13 +39,18 @@ namespace aerobat::apps {
 class PlanningTask final : public middleware::Task {
  public:
   struct Options {
-    sim::AirframeParams airframe;
+    model::AirframeParams airframe;
     planning::NmpcOptions nmpc;
     unsigned long seed = 1;
     Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
     double prediction_s = 0.0;  ///< perfect map prediction horizon, s (0 = none)
-    /// The perfect map predictor over the true world (thesis §6.4.2); null unless prediction_s > 0.
+    /// The true world the predictor reads (the app's view of the sim); null unless prediction_s > 0.
+    std::unique_ptr<mapping::TrueWorldView> true_world;
+    /// The perfect map predictor over `true_world` (thesis §6.4.2); null unless prediction_s > 0.
     std::unique_ptr<mapping::MapPredictor> predictor;
+    /// The clock the planner's wall-clock caps run on (real time); null (lockstep) = iteration
+    /// caps only, so a seed gives bit-identical runs. Must outlive the task.
+    const core::WallClock* budget_clock = nullptr;
     core::InputVector u_trim = core::InputVector::Zero();  ///< the held input before the first policy
     control::InputLimits input_limits;
     double control_period_s = 0.01;
@@ -67,6 +75,7 @@ class PlanningTask final : public middleware::Task {
   Options o_;
   Ports ports_;
   planning::NmpcPlanner planner_;
+  middleware::MonotonicClock timing_clock_;  ///< the per-phase timings of the plan log
   MapPtr map_;
   std::unique_ptr<planning::PlanResult> last_;  ///< previous cycle (warm start)
   PolicyPtr in_use_;                             ///< newest policy handed to control

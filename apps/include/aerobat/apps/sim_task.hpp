@@ -15,8 +15,8 @@
 #include "aerobat/core/modes.hpp"
 #include "aerobat/core/random.hpp"
 #include "aerobat/middleware/task.hpp"
-#include "aerobat/sim/airframe.hpp"
-#include "aerobat/sim/fixed_wing_dynamics.hpp"
+#include "aerobat/model/airframe.hpp"
+#include "aerobat/model/fixed_wing_dynamics.hpp"
 #include "aerobat/sim/imu_model.hpp"
 #include "aerobat/sim/lidar_model.hpp"
 #include "aerobat/sim/sensor_options.hpp"
@@ -31,7 +31,7 @@ class SimTask final : public middleware::Task {
  public:
   struct Options {
     std::shared_ptr<const sim::World> world;
-    sim::AirframeParams airframe;
+    model::AirframeParams airframe;
     core::StateVector x0 = core::StateVector::Zero();  ///< initial state (perturbed trim)
     core::InputVector u_trim = core::InputVector::Zero();
     Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
@@ -76,7 +76,7 @@ class SimTask final : public middleware::Task {
   Options o_;
   Ports ports_;
   std::function<void()> request_stop_;
-  sim::FixedWingDynamics dynamics_;
+  model::FixedWingDynamics dynamics_;
   sim::ImuModel imu_;
   sim::LidarModel lidar_;
   std::unique_ptr<sim::StereoCamera> camera_;  ///< only when a consumer needs frames

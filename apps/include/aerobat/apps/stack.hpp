@@ -32,6 +32,9 @@ struct StackEnv {
   std::function<void()> request_stop;    ///< the sim ends the run with it
   std::unique_ptr<DdsBridge> dds;        ///< may be null (DDS off)
   bool quiet = false;                    ///< no progress line
+  /// The clock the planner's wall-clock caps run on: the monotonic clock in real time, null in
+  /// lockstep (iteration caps alone end the solves: bit-identical runs). Outlives the stack.
+  const core::WallClock* planning_budget = nullptr;
 };
 
 /// Every channel and task of a run, owned in one place.
