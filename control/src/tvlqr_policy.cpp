@@ -10,7 +10,7 @@ namespace aerobat::control {
 core::StateVector stateError(const core::StateVector& x, const core::StateVector& x0) {
   core::StateVector dx = x - x0;
   for (int i = 0; i < 3; ++i) {
-    dx[core::sx::kEuler + i] = core::wrapAngle(dx[core::sx::kEuler + i]);
+    core::euler(dx)[i] = core::wrapAngle(core::euler(dx)[i]);
   }
   return dx;
 }

@@ -9,19 +9,19 @@ const Eigen::Vector3d kGravity_W(0.0, 0.0, -9.81);
 }
 
 void writeNavState(const NavState& nav, core::StateVector& x) {
-  x.segment<3>(core::sx::kPos) = nav.p_W;
-  x.segment<3>(core::sx::kEuler) = core::rotationToEuler<double>(nav.R_BtoW);
-  x.segment<3>(core::sx::kVel) = nav.R_BtoW.transpose() * nav.v_W;
-  x.segment<3>(core::sx::kOmega) = nav.omega_B;
+  core::position(x) = nav.p_W;
+  core::euler(x) = core::rotationToEuler<double>(nav.R_BtoW);
+  core::velocity(x) = nav.R_BtoW.transpose() * nav.v_W;
+  core::bodyRates(x) = nav.omega_B;
 }
 
 NavState navStateFrom(const core::StateVector& x, core::TimeNs t_ns) {
   NavState nav;
   nav.t_ns = t_ns;
-  nav.R_BtoW = core::eulerToRotation<double>(x.segment<3>(core::sx::kEuler));
-  nav.p_W = x.segment<3>(core::sx::kPos);
-  nav.v_W = nav.R_BtoW * x.segment<3>(core::sx::kVel);
-  nav.omega_B = x.segment<3>(core::sx::kOmega);
+  nav.R_BtoW = core::eulerToRotation<double>(core::euler(x));
+  nav.p_W = core::position(x);
+  nav.v_W = nav.R_BtoW * core::velocity(x);
+  nav.omega_B = core::bodyRates(x);
   return nav;
 }
 

@@ -15,10 +15,9 @@ InputVector clampInput(const AirframeParams& params, const InputVector& u) {
   InputVector out = u;
   for (int i = 0; i < 3; ++i) {
     const double lim = params.limits.surface_rate_max_rad_s[i];
-    out[core::su::kSurfaceRates + i] = std::clamp(u[core::su::kSurfaceRates + i], -lim, lim);
+    core::surfaceRates(out)[i] = std::clamp(core::surfaceRates(u)[i], -lim, lim);
   }
-  out[core::su::kThrottle] =
-      std::clamp(u[core::su::kThrottle], params.limits.throttle_min, params.limits.throttle_max);
+  core::throttle(out) = std::clamp(core::throttle(u), params.limits.throttle_min, params.limits.throttle_max);
   return out;
 }
 
@@ -26,8 +25,8 @@ InputVector limitRatesAtStops(const AirframeParams& params, const StateVector& x
   InputVector out = u;
   for (int i = 0; i < 3; ++i) {
     const double lim = params.limits.deflection_max_rad[i];
-    const double d = x[core::sx::kDefl + i];
-    double& rate = out[core::su::kSurfaceRates + i];
+    const double d = core::deflections(x)[i];
+    double& rate = core::surfaceRates(out)[i];
     if ((d >= lim && rate > 0.0) || (d <= -lim && rate < 0.0)) rate = 0.0;
   }
   return out;
@@ -37,16 +36,16 @@ StateVector enforceStateLimits(const AirframeParams& params, const StateVector& 
   StateVector out = x;
   for (int i = 0; i < 3; ++i) {
     const double lim = params.limits.deflection_max_rad[i];
-    out[core::sx::kDefl + i] = std::clamp(x[core::sx::kDefl + i], -lim, lim);
+    core::deflections(out)[i] = std::clamp(core::deflections(x)[i], -lim, lim);
   }
-  Eigen::Vector3d e = out.segment<3>(core::sx::kEuler);
+  Eigen::Vector3d e = core::euler(out);
   const double kHalfPi = 1.57079632679489661923;
   if (std::abs(core::wrapAngle(e[1])) > kHalfPi) {
     e = core::rotationToEuler<double>(core::eulerToRotation<double>(e));
   }
-  out[core::sx::kEuler + 0] = core::wrapAngle(e[0]);
-  out[core::sx::kEuler + 1] = core::wrapAngle(e[1]);
-  out[core::sx::kEuler + 2] = core::wrapAngle(e[2]);
+  core::roll(out) = core::wrapAngle(e[0]);
+  core::pitch(out) = core::wrapAngle(e[1]);
+  core::yaw(out) = core::wrapAngle(e[2]);
   return out;
 }
 

@@ -24,12 +24,12 @@ void levelFlight(const AirframeParams& a, double v, const T* p, core::StateVec<T
   using std::sin;
   x.setZero();
   u.setZero();
-  x[core::sx::kEuler + 1] = p[0];
-  x[core::sx::kDefl + 1] = p[1];
-  x[core::sx::kThrust] = p[2];
-  x[core::sx::kVel + 0] = T(v) * cos(p[0]);
-  x[core::sx::kVel + 2] = T(v) * sin(p[0]);
-  u[core::su::kThrottle] = T(-a.propeller.a_t_per_s / a.propeller.b_t_N_per_s) * p[2];
+  core::pitch(x) = p[0];
+  core::deflections(x)[1] = p[1];  // elevator
+  core::thrust(x) = p[2];
+  core::velocity(x).x() = T(v) * cos(p[0]);
+  core::velocity(x).z() = T(v) * sin(p[0]);
+  core::throttle(u) = T(-a.propeller.a_t_per_s / a.propeller.b_t_N_per_s) * p[2];
 }
 
 struct TrimResidual {
@@ -42,9 +42,9 @@ struct TrimResidual {
     core::InputVec<T> u;
     levelFlight(dynamics->params(), airspeed, p, x, u);
     const core::StateVec<T> xd = dynamics->derivative<T>(x, u);
-    r[0] = xd[core::sx::kVel + 0];
-    r[1] = xd[core::sx::kVel + 2];
-    r[2] = xd[core::sx::kOmega + 1];
+    r[0] = core::velocity(xd).x();
+    r[1] = core::velocity(xd).z();
+    r[2] = core::bodyRates(xd).y();
     return true;
   }
 };
@@ -93,8 +93,8 @@ bool onBound(const AirframeParams& a, const double* p) {
 
 core::StateVector TrimResult::stateAt(const Eigen::Vector3d& p_W, double yaw_rad) const {
   core::StateVector s = x;
-  s.segment<3>(core::sx::kPos) = p_W;
-  s[core::sx::kEuler + 2] = core::wrapAngle(yaw_rad);
+  core::position(s) = p_W;
+  core::yaw(s) = core::wrapAngle(yaw_rad);
   return s;
 }
 
@@ -125,7 +125,7 @@ TrimResult trimLevelFlight(const AirframeParams& params, double airspeed_mps) {
   out.angle_of_attack_rad = -use.p[0];
   out.elevator_rad = use.p[1];
   out.thrust_N = use.p[2];
-  out.throttle = out.u[core::su::kThrottle];
+  out.throttle = core::throttle(out.u);
   const core::StateVector xd = dyn.derivative<double>(out.x, out.u);
   out.residual_norm = xd.tail<core::kStateDim - 3>().norm();
   out.success = found && out.residual_norm < kResidualTolerance;

@@ -150,7 +150,7 @@ void DirectTranscription::Impl::updateMultipliers() {
   for (int k = 0; k < n_; ++k) {
     const detail::IntervalEval& e = model_.interval(k);
     al_.defect[static_cast<std::size_t>(k)] += mu * e.defect.cwiseProduct(shared_.inv_scale);
-    const Eigen::Vector3d p = e.xc.head<3>();
+    const Eigen::Vector3d p = core::position(e.xc);
     const double g[3] = {obstacles_.wall(p, &grad) * sc, (p.z() - obstacles_.z_low_m) * sc,
                          (obstacles_.z_high_m - p.z()) * sc};
     Eigen::Vector3d& lam = al_.collocation[static_cast<std::size_t>(k)];

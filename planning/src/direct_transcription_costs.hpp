@@ -113,7 +113,7 @@ class CollocationCost final : public ceres::SizedCostFunction<3, kZ, kZ, 1> {
     const double mu = s_->al->mu;
     const double sc = s_->inv_obstacle_scale;
     const Eigen::Vector3d& lam = s_->al->collocation[static_cast<std::size_t>(k_)];
-    const Eigen::Vector3d p = e.xc.head<3>();
+    const Eigen::Vector3d p = core::position(e.xc);
     Eigen::Vector2d grad;
     const double g[3] = {ob.wall(p, &grad) * sc, (p.z() - ob.z_low_m) * sc, (ob.z_high_m - p.z()) * sc};
     double dr_dg[3];
@@ -135,7 +135,7 @@ class CollocationCost final : public ceres::SizedCostFunction<3, kZ, kZ, 1> {
       }
       if (jacobians[2] != nullptr) {
         Eigen::Map<Eigen::Vector3d> J2(jacobians[2]);
-        J2 = M * e.dxc_dh.head<3>();
+        J2 = M * core::position(e.dxc_dh);
       }
     }
     return std::isfinite(residuals[0]) && std::isfinite(residuals[1]) && std::isfinite(residuals[2]);

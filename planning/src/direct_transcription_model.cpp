@@ -80,7 +80,7 @@ ConstraintMeasure measureConstraints(const HermiteSimpsonModel& model, const std
     const IntervalEval& e = model.interval(k);
     const double d = e.defect.cwiseProduct(inv_defect_scale).cwiseAbs().maxCoeff();
     m.max_defect = std::isfinite(d) ? std::max(m.max_defect, d) : 1e9;
-    const Eigen::Vector3d pc = e.xc.head<3>();
+    const Eigen::Vector3d pc = core::position(e.xc);
     violate(obstacles.wall(pc, &grad));
     violate(pc.z() - obstacles.z_low_m);
     violate(obstacles.z_high_m - pc.z());

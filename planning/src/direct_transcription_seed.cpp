@@ -140,8 +140,8 @@ void coldSeed(const SeedContext& ctx, const TranscriptionProblem& problem, const
   const core::StateVector& xi = problem.x_initial;
   double duration = problem.guide_duration_s;
   if (!(duration > 0.0)) {
-    const double speed = std::max(xi.segment<3>(core::sx::kVel).norm(), 1.0);
-    duration = (x_final.head<3>() - xi.head<3>()).norm() / speed;
+    const double speed = std::max(core::velocity(xi).norm(), 1.0);
+    duration = (core::position(x_final) - core::position(xi)).norm() / speed;
   }
   h = std::clamp(duration / n, ctx.options.h_min_s, ctx.options.h_max_s);
   const std::vector<Eigen::Vector3d>& guide = problem.guide_p_W;
@@ -157,11 +157,11 @@ void coldSeed(const SeedContext& ctx, const TranscriptionProblem& problem, const
     }
     zk.tail<kU>() = problem.u_guess;
     zk.segment<3>(kX + core::su::kSurfaceRates) =
-        (x_final.segment<3>(core::sx::kDefl) - xi.segment<3>(core::sx::kDefl)) / (n * h);
+        (core::deflections(x_final) - core::deflections(xi)) / (n * h);
   }
   // Ends exactly on the box centres (the guide may not start at x_i or end at x_f).
-  z.front().head<3>() = xi.head<3>();
-  z.back().head<3>() = x_final.head<3>();
+  z.front().head<3>() = core::position(xi);
+  z.back().head<3>() = core::position(x_final);
 }
 
 void warmSeed(const SeedContext& ctx, const core::Trajectory& previous, const TranscriptionProblem& problem,
@@ -197,7 +197,7 @@ void warmSeed(const SeedContext& ctx, const core::Trajectory& previous, const Tr
     zk.head<kX>() = (1.0 - s) * z_last.head<kX>() + s * xf;
     zk.tail<kU>() = z_last.tail<kU>();
     zk.segment<3>(kX + core::su::kSurfaceRates) =
-        (xf.segment<3>(core::sx::kDefl) - z_last.segment<3>(core::sx::kDefl)) / ((n - last) * h);
+        (core::deflections(xf) - z_last.segment<3>(core::sx::kDefl)) / ((n - last) * h);
   }
 }
 

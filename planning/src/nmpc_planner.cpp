@@ -150,7 +150,7 @@ model::TrimResult NmpcPlanner::trimAt(double speed_mps) const {
   t.airspeed_mps = speed_mps;
   t.x = (1.0 - f) * a.x + f * b.x;
   t.u = (1.0 - f) * a.u + f * b.u;
-  t.pitch_rad = t.x[core::sx::kEuler + 1];
+  t.pitch_rad = core::pitch(t.x);
   return t;
 }
 
@@ -167,7 +167,7 @@ core::StateVector NmpcPlanner::horizonState(const HorizonPoint& horizon, const c
     }
   }
   const Eigen::Vector2d v_xy = horizon.v_W.head<2>();
-  const double yaw = v_xy.norm() > 1e-6 ? std::atan2(v_xy.y(), v_xy.x()) : start[core::sx::kEuler + 2];
+  const double yaw = v_xy.norm() > 1e-6 ? std::atan2(v_xy.y(), v_xy.x()) : core::yaw(start);
   const model::TrimResult trim = trimAt(horizon.v_W.norm());
   return trim.stateAt(p, yaw);
 }
@@ -222,7 +222,7 @@ std::vector<Eigen::Vector3d> NmpcPlanner::reusablePath(const PlanRequest& reques
 
 std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
   const mapping::DistanceField2D& field = request.map->distanceField();
-  const Eigen::Vector3d p_start = res.start_state.head<3>();
+  const Eigen::Vector3d p_start = core::position(res.start_state);
   res.rrt_path = reusablePath(request, p_start);
   if (!res.rrt_path.empty()) {
     res.rrt_reused = true;
@@ -241,7 +241,7 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
   // frontier_choice cost: grow the RRT to the chosen frontier's target cell instead of the goal.
   Eigen::Vector3d rrt_goal = request.goal_W;
   if (options_.frontier_cost_choice && request.frontiers) {
-    const double yaw = res.start_state[core::sx::kEuler + 2];
+    const double yaw = core::yaw(res.start_state);
     res.frontier_choice = chooser_.choose(request.map->grid(), field, *request.frontiers, p_start.head<2>(),
                                           Eigen::Vector2d(std::cos(yaw), std::sin(yaw)), request.goal_W.head<2>());
     if (res.frontier_choice) {
@@ -288,7 +288,7 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
   ctx.goal_W = request.goal_W;
   ctx.goal_tolerance_m = options_.goal_tolerance_m;
   ctx.time_horizon_s = options_.geometry.horizon.time_horizon_s;
-  ctx.p_vehicle_W = res.start_state.head<3>();
+  ctx.p_vehicle_W = core::position(res.start_state);
   ctx.t_now_ns = request.t_now_ns;
   if (res.frontier_choice) ctx.chosen_group = res.frontier_choice->group;
   res.horizon = horizon_->select(path, ctx);
@@ -296,7 +296,7 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
   const bool at_frontier = onFrontier(res.horizon.rule) || res.horizon.clipped_to_known;
   const double speed = res.horizon.v_W.norm();
   if (at_frontier && options_.frontier.approach_time_s > 0.0 && speed > 1e-6) {
-    const double d = (res.horizon.p_W - res.start_state.head<3>()).head<2>().norm();
+    const double d = (res.horizon.p_W - core::position(res.start_state)).head<2>().norm();
     const double cap = std::max(options_.geometry.speed.v_min_mps, d / options_.frontier.approach_time_s);
     if (speed > cap) res.horizon.v_W *= cap / speed;
   }

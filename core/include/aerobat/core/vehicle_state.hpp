@@ -35,32 +35,98 @@ using InputVec = Eigen::Matrix<T, kInputDim, 1>;
 using StateVector = StateVec<double>;
 using InputVector = InputVec<double>;
 
-/// Vehicle state with named views onto one contiguous 16-vector.
-struct VehicleState {
-  StateVector x = StateVector::Zero();
+/// Named views of a state or input vector, for any scalar (double, ceres::Jet): each returns
+/// the Eigen segment of one quantity (or a reference to the entry), writable on a non-const
+/// vector. Use them instead of raw index expressions; sx:: / su:: remain for code that needs
+/// the index itself (Jacobian blocks, bounds tables of the transcription's knot vectors). A
+/// temporary vector is refused: its view would dangle.
 
-  auto p_W() { return x.segment<3>(sx::kPos); }
-  auto p_W() const { return x.segment<3>(sx::kPos); }
-  auto euler() { return x.segment<3>(sx::kEuler); }
-  auto euler() const { return x.segment<3>(sx::kEuler); }
-  auto deflections() { return x.segment<3>(sx::kDefl); }
-  auto deflections() const { return x.segment<3>(sx::kDefl); }
-  double& thrust() { return x[sx::kThrust]; }
-  double thrust() const { return x[sx::kThrust]; }
-  auto v_B() { return x.segment<3>(sx::kVel); }
-  auto v_B() const { return x.segment<3>(sx::kVel); }
-  auto omega_B() { return x.segment<3>(sx::kOmega); }
-  auto omega_B() const { return x.segment<3>(sx::kOmega); }
-};
+/// r_W, m.
+template <typename T>
+auto position(StateVec<T>& x) { return x.template segment<3>(sx::kPos); }
+template <typename T>
+auto position(const StateVec<T>& x) { return x.template segment<3>(sx::kPos); }
+template <typename T>
+void position(const StateVec<T>&&) = delete;
 
-/// Control input with named views onto one contiguous 4-vector.
-struct ControlInput {
-  InputVector u = InputVector::Zero();
+/// [roll, pitch, yaw] (z-y-x), rad.
+template <typename T>
+auto euler(StateVec<T>& x) { return x.template segment<3>(sx::kEuler); }
+template <typename T>
+auto euler(const StateVec<T>& x) { return x.template segment<3>(sx::kEuler); }
+template <typename T>
+void euler(const StateVec<T>&&) = delete;
 
-  auto surfaceRates() { return u.segment<3>(su::kSurfaceRates); }
-  auto surfaceRates() const { return u.segment<3>(su::kSurfaceRates); }
-  double& throttle() { return u[su::kThrottle]; }
-  double throttle() const { return u[su::kThrottle]; }
-};
+/// roll, rad.
+template <typename T>
+T& roll(StateVec<T>& x) { return x[sx::kEuler]; }
+template <typename T>
+const T& roll(const StateVec<T>& x) { return x[sx::kEuler]; }
+template <typename T>
+void roll(const StateVec<T>&&) = delete;
+
+/// pitch, rad (positive nose down with z up).
+template <typename T>
+T& pitch(StateVec<T>& x) { return x[sx::kEuler + 1]; }
+template <typename T>
+const T& pitch(const StateVec<T>& x) { return x[sx::kEuler + 1]; }
+template <typename T>
+void pitch(const StateVec<T>&&) = delete;
+
+/// yaw (heading), rad.
+template <typename T>
+T& yaw(StateVec<T>& x) { return x[sx::kEuler + 2]; }
+template <typename T>
+const T& yaw(const StateVec<T>& x) { return x[sx::kEuler + 2]; }
+template <typename T>
+void yaw(const StateVec<T>&&) = delete;
+
+/// delta = [d_a, d_e, d_r], rad.
+template <typename T>
+auto deflections(StateVec<T>& x) { return x.template segment<3>(sx::kDefl); }
+template <typename T>
+auto deflections(const StateVec<T>& x) { return x.template segment<3>(sx::kDefl); }
+template <typename T>
+void deflections(const StateVec<T>&&) = delete;
+
+/// delta_t, N.
+template <typename T>
+T& thrust(StateVec<T>& x) { return x[sx::kThrust]; }
+template <typename T>
+const T& thrust(const StateVec<T>& x) { return x[sx::kThrust]; }
+template <typename T>
+void thrust(const StateVec<T>&&) = delete;
+
+/// v_B: the velocity in the body frame, m/s.
+template <typename T>
+auto velocity(StateVec<T>& x) { return x.template segment<3>(sx::kVel); }
+template <typename T>
+auto velocity(const StateVec<T>& x) { return x.template segment<3>(sx::kVel); }
+template <typename T>
+void velocity(const StateVec<T>&&) = delete;
+
+/// omega_B: the angular velocity in the body frame, rad/s.
+template <typename T>
+auto bodyRates(StateVec<T>& x) { return x.template segment<3>(sx::kOmega); }
+template <typename T>
+auto bodyRates(const StateVec<T>& x) { return x.template segment<3>(sx::kOmega); }
+template <typename T>
+void bodyRates(const StateVec<T>&&) = delete;
+
+/// [omega_a, omega_e, omega_r], rad/s.
+template <typename T>
+auto surfaceRates(InputVec<T>& u) { return u.template segment<3>(su::kSurfaceRates); }
+template <typename T>
+auto surfaceRates(const InputVec<T>& u) { return u.template segment<3>(su::kSurfaceRates); }
+template <typename T>
+void surfaceRates(const InputVec<T>&&) = delete;
+
+/// u_t in [0, 1].
+template <typename T>
+T& throttle(InputVec<T>& u) { return u[su::kThrottle]; }
+template <typename T>
+const T& throttle(const InputVec<T>& u) { return u[su::kThrottle]; }
+template <typename T>
+void throttle(const InputVec<T>&&) = delete;
 
 }  // namespace aerobat::core

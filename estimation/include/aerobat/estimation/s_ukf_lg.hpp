@@ -86,13 +86,9 @@ class SUkfLg final : public Estimator {
 
   /// Full 9x9 covariance of current()'s [attitude, velocity, position] errors (NavState convention).
   [[nodiscard]] Matrix9d currentNavCovariance() const;
-  /// current()'s IMU state, biases included.
-  [[nodiscard]] const ImuState& currentImuState() const noexcept { return out_; }
   /// The filter itself (at its own, lagging, time).
   [[nodiscard]] const FilterState& filterState() const noexcept { return filter_; }
   [[nodiscard]] const SUkfLgStats& stats() const noexcept { return stats_; }
-  [[nodiscard]] const FrontEndStats& frontEndStats() const noexcept { return front_end_.lastStats(); }
-  [[nodiscard]] std::size_t trackedFeatures() const noexcept { return features_.size(); }
   [[nodiscard]] const EstimatorOptions& options() const noexcept { return options_; }
 
  private:

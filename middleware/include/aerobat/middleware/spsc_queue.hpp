@@ -156,7 +156,7 @@ class SpscQueue {
   alignas(kInterferenceBytes) std::atomic<std::size_t> tail_{0};
   std::size_t head_cache_ = 0;
   // Written only on the (rare) full path; kept off the producer's hot line.
-  // The class's 64-byte alignment rounds its size up, so this line is not shared either.
+  // The class's alignment (kInterferenceBytes) rounds its size up, so this line is not shared either.
   alignas(kInterferenceBytes) std::atomic<std::uint64_t> rejected_{0};
 };
 

@@ -71,15 +71,9 @@ class FixedWingDynamics {
   template <typename T>
   core::StateVec<T> derivative(const core::StateVec<T>& x, const core::InputVec<T>& u,
                                const core::Vec3<T>& wind_W = core::Vec3<T>::Zero()) const {
-    using core::sx::kDefl;
-    using core::sx::kEuler;
-    using core::sx::kOmega;
-    using core::sx::kPos;
-    using core::sx::kThrust;
-    using core::sx::kVel;
-    const core::Vec3<T> euler = x.template segment<3>(kEuler);
-    const core::Vec3<T> v_B = x.template segment<3>(kVel);
-    const core::Vec3<T> omega_B = x.template segment<3>(kOmega);
+    const core::Vec3<T> euler = core::euler(x);
+    const core::Vec3<T> v_B = core::velocity(x);
+    const core::Vec3<T> omega_B = core::bodyRates(x);
     const core::Mat3<T> R_BtoW = core::eulerToRotation<T>(euler);
     const BodyWrench<T> w = wrenchAt(x, u, R_BtoW, wind_W);
     const core::Vec3<T> g_B =
@@ -87,14 +81,13 @@ class FixedWingDynamics {
     const core::Vec3<T> h_B = mixed::product(params_.inertia_B_kg_m2, omega_B);  // J omega
 
     core::StateVec<T> xd;
-    xd.template segment<3>(kPos) = R_BtoW * v_B;
-    xd.template segment<3>(kEuler) = core::bodyRateToEulerRate<T>(euler) * omega_B;
-    xd.template segment<3>(kDefl) = u.template segment<3>(core::su::kSurfaceRates);
-    xd[kThrust] = T(params_.propeller.a_t_per_s) * x[kThrust] +
-                  T(params_.propeller.b_t_N_per_s) * u[core::su::kThrottle];
-    xd.template segment<3>(kVel) = mixed::scale(w.force_B(), inv_mass_) + g_B - omega_B.cross(v_B);
-    xd.template segment<3>(kOmega) =
-        mixed::product(inertia_inv_B_, core::Vec3<T>(w.moment_B - omega_B.cross(h_B)));
+    core::position(xd) = R_BtoW * v_B;
+    core::euler(xd) = core::bodyRateToEulerRate<T>(euler) * omega_B;
+    core::deflections(xd) = core::surfaceRates(u);
+    core::thrust(xd) = T(params_.propeller.a_t_per_s) * core::thrust(x) +
+                       T(params_.propeller.b_t_N_per_s) * core::throttle(u);
+    core::velocity(xd) = mixed::scale(w.force_B(), inv_mass_) + g_B - omega_B.cross(v_B);
+    core::bodyRates(xd) = mixed::product(inertia_inv_B_, core::Vec3<T>(w.moment_B - omega_B.cross(h_B)));
     return xd;
   }
 
@@ -103,15 +96,14 @@ class FixedWingDynamics {
   template <typename T>
   BodyWrench<T> wrench(const core::StateVec<T>& x, const core::InputVec<T>& u,
                        const core::Vec3<T>& wind_W = core::Vec3<T>::Zero()) const {
-    return wrenchAt(x, u, core::eulerToRotation<T>(core::Vec3<T>(x.template segment<3>(core::sx::kEuler))),
-                    wind_W);
+    return wrenchAt(x, u, core::eulerToRotation<T>(core::Vec3<T>(core::euler(x))), wind_W);
   }
 
   /// Every force and the moment at (x, u), double precision.
   [[nodiscard]] ForcesAndMoments forcesAndMoments(
       const core::StateVector& x, const core::InputVector& u,
       const Eigen::Vector3d& wind_W = Eigen::Vector3d::Zero()) const {
-    const Eigen::Matrix3d R_BtoW = core::eulerToRotation<double>(x.segment<3>(core::sx::kEuler));
+    const Eigen::Matrix3d R_BtoW = core::eulerToRotation<double>(core::euler(x));
     const BodyWrench<double> w = wrenchAt<double>(x, u, R_BtoW, wind_W);
     ForcesAndMoments f;
     f.aero_B = w.aero_B;
@@ -138,9 +130,9 @@ class FixedWingDynamics {
                          const core::Vec3<T>& wind_W) const {
     using std::sqrt;
     const double rho = params_.air_density_kg_m3;
-    const core::Vec3<T> omega_B = x.template segment<3>(core::sx::kOmega);
-    const core::Vec3<T> va_B = x.template segment<3>(core::sx::kVel) - R_BtoW.transpose() * wind_W;
-    const T delta_t = x[core::sx::kThrust];
+    const core::Vec3<T> omega_B = core::bodyRates(x);
+    const core::Vec3<T> va_B = core::velocity(x) - R_BtoW.transpose() * wind_W;
+    const T delta_t = core::thrust(x);
 
     BodyWrench<T> w;
     // Actuator-disk backwash, eq. 3.2: v_bw = sqrt(|v_p|^2 + 2 delta_t / (rho S_disk)) - |v_p|.
@@ -155,8 +147,8 @@ class FixedWingDynamics {
       T delta_s_dot = T(0);
       if (s.channel != DeflectionChannel::kNone) {
         const int i = static_cast<int>(s.channel);
-        delta_s = T(s.deflection_sign) * x[core::sx::kDefl + i];
-        delta_s_dot = T(s.deflection_sign) * u[core::su::kSurfaceRates + i];
+        delta_s = T(s.deflection_sign) * core::deflections(x)[i];
+        delta_s_dot = T(s.deflection_sign) * core::surfaceRates(u)[i];
       }
       const PlateWrench<T> p =
           plateWrench<T>(s, params_.air_density_kg_m3, va_B, omega_B, w.backwash_mps, delta_s, delta_s_dot);
