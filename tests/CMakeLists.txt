@@ -12,13 +12,13 @@ endfunction()
 aerobat_add_test_dir(core LIBS aerobat::core)
 aerobat_add_test_dir(middleware LIBS aerobat::middleware)
 aerobat_add_test_dir(model LIBS aerobat::model Ceres::ceres)
-aerobat_add_test_dir(sim LIBS aerobat::sim Ceres::ceres)
+aerobat_add_test_dir(sim LIBS aerobat::sim)
 aerobat_add_test_dir(estimation LIBS aerobat::estimation aerobat::sim)
 aerobat_add_test_dir(mapping LIBS aerobat::mapping aerobat::sim aerobat_opencv aerobat_octomap)
 # The map predictor's true world in its test is the app's adapter over the simulator.
 target_link_libraries(mapping_map_predictor_test PRIVATE aerobat::app)
-aerobat_add_test_dir(planning LIBS aerobat::planning aerobat::sim Ceres::ceres aerobat_ompl)
-aerobat_add_test_dir(control LIBS aerobat::control aerobat::sim Ceres::ceres)
+aerobat_add_test_dir(planning LIBS aerobat::planning Ceres::ceres aerobat_ompl)
+aerobat_add_test_dir(control LIBS aerobat::control aerobat::model Ceres::ceres)
 # DDS wrapper and loopback exchange (TopicMeter, the monitor's accounting, lives in aerobat::app).
 aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)
 # The layering of DESIGN.md §1 (link graph and includes).
