@@ -11,6 +11,8 @@
 #include "aerobat/apps/planning_task.hpp"
 #include "aerobat/apps/sim_task.hpp"
 #include "aerobat/apps/telemetry_task.hpp"
+#include "aerobat/core/wall_clock.hpp"
+#include "aerobat/middleware/clock.hpp"
 #include "aerobat/middleware/deadline_monitor.hpp"
 #include "aerobat/middleware/make_executor.hpp"
 
