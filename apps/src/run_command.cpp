@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "aerobat/apps/stack.hpp"
+#include "aerobat/core/wall_clock.hpp"
 #include "aerobat/middleware/clock.hpp"
 #include "aerobat/middleware/make_executor.hpp"
 

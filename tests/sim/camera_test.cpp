@@ -96,7 +96,7 @@ TEST_F(CameraTest, IntrinsicsAndHeader) {
   EXPECT_EQ(f.baseline_m, 0.12);
   EXPECT_EQ(f.header.t_sample_ns, 123);
   // The gimballed left camera: at the vehicle, z along the yaw, x to the right (-y_B), y down.
-  const CameraPose left = StereoRig::leftPose({8.0, 9.6, 1.5}, 0.3);
+  const model::CameraPose left = model::StereoRig::leftPose({8.0, 9.6, 1.5}, 0.3);
   EXPECT_EQ(left.p_CinW, Eigen::Vector3d(8.0, 9.6, 1.5));
   EXPECT_NEAR((left.R_CtoW.col(2) - Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0)).norm(), 0, 1e-15);
   EXPECT_NEAR((left.R_CtoW.col(0) - Eigen::Vector3d(std::sin(0.3), -std::cos(0.3), 0)).norm(), 0, 1e-15);
