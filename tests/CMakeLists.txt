@@ -9,15 +9,34 @@ function(aerobat_add_test_dir module)
   endforeach()
 endfunction()
 
+# Test binaries that run a real-time executor, a whole flight or many busy threads: they hold
+# the realtime_cpu lock (see aerobat_add_gtest), so that no two of them share the 2 cores.
+set(AEROBAT_REALTIME_CPU_TESTS
+  middleware_realtime_executor_test     # RealtimeExecutor.ReportsExactlyTheInjectedDeadlineMisses, ...
+  middleware_mailbox_stress_test
+  middleware_spsc_queue_stress_test
+  dds_dds_bridge_test                   # flights without DDS
+  integration_dds_monitor_test          # DdsMonitor.SeesEveryTopicAtItsNominalRateFromARealtimeRun, ...
+  integration_nmpc_flight_test          # a real-time and a lockstep hallway flight
+  integration_estimation_flight_test    # UKF flights, one on the real-time executor
+  integration_mapping_flight_test
+  integration_run_command_test
+  integration_campaign_command_test)    # campaigns of two runs at a time
+
 aerobat_add_test_dir(core LIBS aerobat::core)
 aerobat_add_test_dir(middleware LIBS aerobat::middleware)
-aerobat_add_test_dir(sim LIBS aerobat::sim Ceres::ceres)
+aerobat_add_test_dir(model LIBS aerobat::model Ceres::ceres)
+aerobat_add_test_dir(sim LIBS aerobat::sim)
 aerobat_add_test_dir(estimation LIBS aerobat::estimation aerobat::sim)
 aerobat_add_test_dir(mapping LIBS aerobat::mapping aerobat::sim aerobat_opencv aerobat_octomap)
-aerobat_add_test_dir(planning LIBS aerobat::planning aerobat::sim Ceres::ceres aerobat_ompl)
-aerobat_add_test_dir(control LIBS aerobat::control aerobat::sim Ceres::ceres)
+# The map predictor's true world in its test is the app's adapter over the simulator.
+target_link_libraries(mapping_map_predictor_test PRIVATE aerobat::app)
+aerobat_add_test_dir(planning LIBS aerobat::planning Ceres::ceres aerobat_ompl)
+aerobat_add_test_dir(control LIBS aerobat::control aerobat::model Ceres::ceres)
 # DDS wrapper and loopback exchange (TopicMeter, the monitor's accounting, lives in aerobat::app).
 aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)
+# The layering of DESIGN.md §1 (link graph and includes).
+add_subdirectory(architecture)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()

@@ -3,14 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <ostream>
 #include <stdexcept>
 
 #include <octomap/OcTree.h>
 
+#include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/json_writer.hpp"
 #include "aerobat/apps/report_svg.hpp"
+#include "aerobat/apps/text_escape.hpp"
+#include "aerobat/core/config.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
+#include "aerobat/mapping/octree_binary.hpp"
 
 namespace aerobat::apps {
 
@@ -33,15 +37,7 @@ const TruthSample* truthAt(const std::vector<TruthSample>& truth, core::TimeNs t
   return &*(it - 1);
 }
 
-std::ofstream openOut(const std::filesystem::path& p) {
-  std::ofstream f(p);
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-  f.precision(9);
-  return f;
-}
-
-void writeTrajectoryCsv(const std::filesystem::path& p, const FlightLog& log) {
-  auto f = openOut(p);
+void writeTrajectoryCsv(std::ostream& f, const FlightLog& log) {
   static const char* kState[] = {"x",  "y",  "z",  "roll", "pitch", "yaw", "da", "de",
                                  "dr", "dt", "vx", "vy",   "vz",    "wx",  "wy", "wz"};
   f << "t";
@@ -83,8 +79,7 @@ void writeTrajectoryCsv(const std::filesystem::path& p, const FlightLog& log) {
   }
 }
 
-void writeTimingCsv(const std::filesystem::path& p, const RunSummary& s) {
-  auto f = openOut(p);
+void writeTimingCsv(std::ostream& f, const RunSummary& s) {
   f << "task,rate_hz,deadline_ms,cycles,deadline_misses,overruns,exec_p50_us,exec_p99_us,exec_max_us,"
        "jitter_p99_us,bucket_lo_us,bucket_hi_us,count\n";
   for (std::size_t i = 0; i < s.tasks.size(); ++i) {
@@ -104,15 +99,11 @@ void writeTimingCsv(const std::filesystem::path& p, const RunSummary& s) {
 
 /// plans.csv: one row per planning cycle (what it started from, where its horizon was, how
 /// the solve went), so a failed flight can be read cycle by cycle.
-void writePlansCsv(const std::filesystem::path& p, const FlightLog& log) {
-  auto f = openOut(p);
+void writePlansCsv(std::ostream& f, const FlightLog& log) {
   f << "t,seq,feasible,start_x,start_y,start_z,horizon_rule,horizon_x,horizon_y,horizon_z,horizon_speed_mps,"
        "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure,seed\n";
   for (const auto& pr : log.plans) {
-    std::string failure = pr->failure;
-    for (char& c : failure) {
-      if (c == ',' || c == '\n' || c == '"') c = ';';
-    }
+    const std::string failure = csvField(pr->failure);
     f << core::nsToSeconds(pr->header.t_sample_ns) << "," << pr->header.seq << "," << (pr->feasible ? 1 : 0) << ","
       << pr->start_W.x() << "," << pr->start_W.y() << "," << pr->start_W.z() << "," << pr->horizon_rule << ","
       << pr->horizon_W.x() << "," << pr->horizon_W.y() << "," << pr->horizon_W.z() << "," << pr->horizon_speed_mps
@@ -121,8 +112,7 @@ void writePlansCsv(const std::filesystem::path& p, const FlightLog& log) {
   }
 }
 
-void writeEventsJsonl(const std::filesystem::path& p, const FlightLog& log) {
-  auto f = openOut(p);
+void writeEventsJsonl(std::ostream& f, const FlightLog& log) {
   for (const auto& e : log.events) {
     JsonWriter w;
     w.beginObject()
@@ -142,9 +132,9 @@ void writeEventsJsonl(const std::filesystem::path& p, const FlightLog& log) {
 /// as an OctoMap: the surface of the occupied regions (occupied cells next to a non-occupied
 /// one) extruded to the wall height. Solid interiors are left out: no sensor sees them, and
 /// they would make the tree millions of nodes (seconds per run).
-void writeMapBt(const std::filesystem::path& p, const Mission& mission, const FlightLog& log) {
+void writeMapBt(std::ostream& f, const Mission& mission, const FlightLog& log) {
   if (log.observed_tree) {
-    if (!log.observed_tree->writeBinary(p)) throw std::runtime_error("cannot write " + p.string());
+    (void)log.observed_tree->writeBinary(f);  // a failed stream is the caller's to report
     return;
   }
   const double res = mission.world->resolution();
@@ -174,21 +164,25 @@ void writeMapBt(const std::filesystem::path& p, const Mission& mission, const Fl
     }
   }
   tree.updateInnerOccupancy();
-  if (!tree.writeBinary(p.string())) throw std::runtime_error("cannot write " + p.string());
+  // What OcTree::writeBinary writes, without its print on stderr.
+  tree.toMaxLikelihood();
+  tree.prune();
+  (void)mapping::writeOcTreeBinary(tree, f);
 }
 
 ReportData reportData(const Mission& mission, const FlightLog& log, const RunSummary& s) {
   ReportData d;
-  d.title = "aerobat — " + s.mission + " (seed " + std::to_string(s.seed) + ", " + s.clock + ")";
+  d.title = "aerobat — " + s.mission + " (seed " + std::to_string(s.seed) + ", " + std::string(core::name(s.clock)) + ")";
   char buf[256];
   std::snprintf(buf, sizeof(buf), "outcome %s, flight %.2f s, goal distance %.2f m, min clearance %.2f m",
-                s.outcome.c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
+                std::string(core::name(s.outcome)).c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
   d.notes.emplace_back(buf);
   std::snprintf(buf, sizeof(buf), "sensor %s, map %s, estimator %s; plans %lld (feasible %lld), solve p50 %.1f ms",
-                mission.sensor.c_str(), mission.map.c_str(), mission.estimator.c_str(), s.solves, s.feasible,
+                std::string(core::name(mission.sensor)).c_str(), std::string(core::name(mission.map)).c_str(),
+                std::string(core::name(mission.estimator)).c_str(), s.solves, s.feasible,
                 s.solve_p50_ms);
   d.notes.emplace_back(buf);
-  if (mission.estimator != "truth") {
+  if (mission.estimator != core::EstimatorKind::kTruth) {
     std::snprintf(buf, sizeof(buf), "estimation: position RMSE %.3f m, final error %.3f m, divergences %llu",
                   s.position_rmse_m, s.final_position_error_m, static_cast<unsigned long long>(s.divergences));
     d.notes.emplace_back(buf);
@@ -202,7 +196,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
   d.true_walls.cells.resize(w.occupancy().size());
   for (std::size_t i = 0; i < w.occupancy().size(); ++i) d.true_walls.cells[i] = w.occupancy()[i] ? 2 : 0;
   for (const auto& t : log.truth) d.flown.emplace_back(t.x[0], t.x[1]);
-  if (mission.estimator != "truth") {
+  if (mission.estimator != core::EstimatorKind::kTruth) {
     for (const auto& e : log.estimates) d.estimated.emplace_back(e.x[0], e.x[1]);
     bool have_cov = false;
     for (const auto& e : log.estimates) have_cov = have_cov || e.cov_diag.tail<3>().sum() > 0.0;
@@ -214,7 +208,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
         if (have_cov) d.position_3sigma_m.push_back(3.0 * std::sqrt(std::max(0.0, e.cov_diag.tail<3>().sum())));
       }
     }
-    d.estimator = mission.estimator;
+    d.estimator = std::string(core::name(mission.estimator));
   }
   const std::size_t keep = 12;  // the last few plans' paths, so the picture stays legible
   for (std::size_t i = 0; i < log.plans.size(); ++i) {
@@ -232,7 +226,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
       d.smoothed_paths.push_back(std::move(sm));
     }
   }
-  if (mission.map == "observed" && log.map && !log.map->grid().empty()) {
+  if (mission.map == core::MapMode::kObserved && log.map && !log.map->grid().empty()) {
     // Observed cells and the frontiers of the final map, searched from the final position.
     const mapping::OccupancyGrid2D& g = log.map->grid();
     d.observed.width = g.width();
@@ -253,7 +247,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
   d.start = mission.start.position_W.head<2>();
   d.goal = mission.goal.position_W.head<2>();
   d.goal_tolerance_m = mission.goal.tolerance_m;
-  if (s.outcome == "collided") d.collisions.emplace_back(s.collision_p_W.head<2>());
+  if (s.outcome == core::Outcome::kCollided) d.collisions.emplace_back(s.collision_p_W.head<2>());
   for (std::size_t i = 0; i < s.tasks.size(); ++i) {
     const auto& t = s.tasks[i];
     TaskTiming tt;
@@ -306,15 +300,15 @@ std::string summaryJson(const RunSummary& s) {
   w.beginObject()
       .field("mission", s.mission)
       .field("seed", static_cast<unsigned long long>(s.seed))
-      .field("clock", s.clock)
-      .field("outcome", s.outcome)
+      .field("clock", std::string(core::name(s.clock)))
+      .field("outcome", std::string(core::name(s.outcome)))
       .field("success", s.success)
       .field("goal_distance_m", s.goal_distance_m)
       .field("flight_time_s", s.flight_time_s)
       .field("min_clearance_m", s.min_clearance_m);
   w.key("estimation")
       .beginObject()
-      .field("estimator", s.estimator)
+      .field("estimator", std::string(core::name(s.estimator)))
       .field("position_rmse_m", s.position_rmse_m)
       .field("final_position_error_m", s.final_position_error_m)
       .field("divergences", static_cast<unsigned long long>(s.divergences))
@@ -347,29 +341,60 @@ std::string summaryJson(const RunSummary& s) {
   return w.str() + "\n";
 }
 
+void prepareOutputDir(const std::filesystem::path& dir) {
+  const std::string what = "--out " + dir.string();
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw core::ConfigError(what + ": cannot create the directory (" + ec.message() + ")");
+  if (!std::filesystem::is_directory(dir, ec)) throw core::ConfigError(what + ": not a directory");
+  try {
+    const AtomicFile probe(dir / "summary.json");  // created and removed, as an output would be
+  } catch (const std::exception& e) {
+    throw core::ConfigError(what + ": not writable (" + e.what() + ")");
+  }
+}
+
 void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, const FlightLog& log,
                      const RunSummary& summary) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-  openOut(dir / "summary.json") << summaryJson(summary);
-  writeTrajectoryCsv(dir / "trajectory.csv", log);
-  writeTimingCsv(dir / "timing.csv", summary);
-  writeEventsJsonl(dir / "events.jsonl", log);
-  writePlansCsv(dir / "plans.csv", log);
-  writeMapBt(dir / "map.bt", mission, log);
-  openOut(dir / "report.svg") << renderReportSvg(reportData(mission, log, summary));
+  // Each file whole or not at all; a failed one does not keep the others from being written.
+  std::string failures;
+  const auto write = [&](const char* name, const auto& fill) {
+    try {
+      AtomicFile f(dir / name);
+      f.stream().precision(9);
+      fill(f.stream());
+      if (!f.stream()) throw std::runtime_error("cannot write " + (dir / name).string() + ": cannot format it");
+      f.commit();
+    } catch (const std::exception& e) {
+      failures += (failures.empty() ? "" : "; ") + std::string(e.what());
+    }
+  };
+  write("summary.json", [&](std::ostream& f) { f << summaryJson(summary); });
+  write("trajectory.csv", [&](std::ostream& f) { writeTrajectoryCsv(f, log); });
+  write("timing.csv", [&](std::ostream& f) { writeTimingCsv(f, summary); });
+  write("events.jsonl", [&](std::ostream& f) { writeEventsJsonl(f, log); });
+  write("plans.csv", [&](std::ostream& f) { writePlansCsv(f, log); });
+  write("map.bt", [&](std::ostream& f) {
+    f.precision(6);  // the stream default, which OctoMap's own writer uses for the resolution
+    writeMapBt(f, mission, log);
+  });
+  write("report.svg", [&](std::ostream& f) { f << renderReportSvg(reportData(mission, log, summary)); });
+  if (!failures.empty()) throw std::runtime_error(failures);
 }
 
 void printSummaryTable(const RunSummary& s) {
   std::printf("\n%s: %s after %.2f s (goal distance %.2f m, min clearance %.2f m)\n", s.mission.c_str(),
-              s.outcome.c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
+              std::string(core::name(s.outcome)).c_str(), s.flight_time_s, s.goal_distance_m, s.min_clearance_m);
   if (s.solves > 0) {
     std::printf("planner: %lld solves, %lld feasible, solve p50 %.2f ms p99 %.2f ms\n", s.solves, s.feasible,
                 s.solve_p50_ms, s.solve_p99_ms);
   }
-  if (s.estimator != "truth" && !s.estimator.empty()) {
-    std::printf("estimation (%s): position RMSE %.3f m, final error %.3f m, divergences %llu\n", s.estimator.c_str(),
+  if (s.estimator != core::EstimatorKind::kTruth) {
+    std::printf("estimation (%s): position RMSE %.3f m, final error %.3f m, divergences %llu\n",
+                std::string(core::name(s.estimator)).c_str(),
                 s.position_rmse_m, s.final_position_error_m, static_cast<unsigned long long>(s.divergences));
   }
   std::printf("%-11s %8s %9s %8s %7s %8s %10s %10s %10s %10s\n", "task", "rate_hz", "deadline", "cycles", "misses",

@@ -1,21 +1,29 @@
 #include "aerobat/planning/nmpc_planner.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 
 #include "aerobat/core/rotation.hpp"
-#include "aerobat/planning/linearization.hpp"
+#include "aerobat/model/linearization.hpp"
 #include "aerobat/planning/path_timed.hpp"
 
 namespace aerobat::planning {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+/// Milliseconds since construction or restart() on an optional clock; always 0 without one.
+class Stopwatch {
+ public:
+  explicit Stopwatch(const core::WallClock* clock) noexcept : clock_(clock), t0_ns_(now()) {}
+  void restart() noexcept { t0_ns_ = now(); }
+  [[nodiscard]] double ms() const noexcept { return clock_ != nullptr ? core::msSince(*clock_, t0_ns_) : 0.0; }
 
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+ private:
+  [[nodiscard]] core::TimeNs now() const noexcept { return clock_ != nullptr ? clock_->nowNs() : 0; }
+  const core::WallClock* clock_;
+  core::TimeNs t0_ns_;
+};
 
 constexpr double kTrimStep_mps = 0.5;        // spacing of the trim table
 constexpr double kSmoothedSampleStep_m = 0.2;  // PlanResult::smoothed_samples spacing
@@ -106,7 +114,7 @@ std::string NmpcOptions::describe() const {
   return os.str();
 }
 
-NmpcPlanner::NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions& options, std::uint64_t seed)
+NmpcPlanner::NmpcPlanner(const model::AirframeParams& airframe, const NmpcOptions& options, std::uint64_t seed)
     : options_(options),
       dynamics_(airframe),
       rrt_(options.geometry.rrt, seed),
@@ -120,7 +128,7 @@ NmpcPlanner::NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions&
       chooser_(FrontierChoiceOptions{options.geometry.rrt.radius_m}) {
   const auto& lim = airframe.limits;
   for (double v = lim.speed_min_mps; v <= lim.speed_max_mps + 1e-9; v += kTrimStep_mps) {
-    sim::TrimResult t = sim::trimLevelFlight(airframe, v);
+    model::TrimResult t = model::trimLevelFlight(airframe, v);
     if (t.success) trims_.push_back(std::move(t));
   }
   if (trims_.empty()) {
@@ -130,19 +138,19 @@ NmpcPlanner::NmpcPlanner(const sim::AirframeParams& airframe, const NmpcOptions&
 
 NmpcPlanner::~NmpcPlanner() = default;
 
-sim::TrimResult NmpcPlanner::trimAt(double speed_mps) const {
+model::TrimResult NmpcPlanner::trimAt(double speed_mps) const {
   if (speed_mps <= trims_.front().airspeed_mps) return trims_.front();
   if (speed_mps >= trims_.back().airspeed_mps) return trims_.back();
   std::size_t i = 1;
   while (trims_[i].airspeed_mps < speed_mps) ++i;
-  const sim::TrimResult& a = trims_[i - 1];
-  const sim::TrimResult& b = trims_[i];
+  const model::TrimResult& a = trims_[i - 1];
+  const model::TrimResult& b = trims_[i];
   const double f = (speed_mps - a.airspeed_mps) / (b.airspeed_mps - a.airspeed_mps);
-  sim::TrimResult t = a;
+  model::TrimResult t = a;
   t.airspeed_mps = speed_mps;
   t.x = (1.0 - f) * a.x + f * b.x;
   t.u = (1.0 - f) * a.u + f * b.u;
-  t.pitch_rad = t.x[core::sx::kEuler + 1];
+  t.pitch_rad = core::pitch(t.x);
   return t;
 }
 
@@ -159,8 +167,8 @@ core::StateVector NmpcPlanner::horizonState(const HorizonPoint& horizon, const c
     }
   }
   const Eigen::Vector2d v_xy = horizon.v_W.head<2>();
-  const double yaw = v_xy.norm() > 1e-6 ? std::atan2(v_xy.y(), v_xy.x()) : start[core::sx::kEuler + 2];
-  const sim::TrimResult trim = trimAt(horizon.v_W.norm());
+  const double yaw = v_xy.norm() > 1e-6 ? std::atan2(v_xy.y(), v_xy.x()) : core::yaw(start);
+  const model::TrimResult trim = trimAt(horizon.v_W.norm());
   return trim.stateAt(p, yaw);
 }
 
@@ -214,7 +222,7 @@ std::vector<Eigen::Vector3d> NmpcPlanner::reusablePath(const PlanRequest& reques
 
 std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
   const mapping::DistanceField2D& field = request.map->distanceField();
-  const Eigen::Vector3d p_start = res.start_state.head<3>();
+  const Eigen::Vector3d p_start = core::position(res.start_state);
   res.rrt_path = reusablePath(request, p_start);
   if (!res.rrt_path.empty()) {
     res.rrt_reused = true;
@@ -233,7 +241,7 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
   // frontier_choice cost: grow the RRT to the chosen frontier's target cell instead of the goal.
   Eigen::Vector3d rrt_goal = request.goal_W;
   if (options_.frontier_cost_choice && request.frontiers) {
-    const double yaw = res.start_state[core::sx::kEuler + 2];
+    const double yaw = core::yaw(res.start_state);
     res.frontier_choice = chooser_.choose(request.map->grid(), field, *request.frontiers, p_start.head<2>(),
                                           Eigen::Vector2d(std::cos(yaw), std::sin(yaw)), request.goal_W.head<2>());
     if (res.frontier_choice) {
@@ -247,14 +255,16 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
     }
   }
   // Best of N within one tree's time cap: a further tree starts only while the phase has used
-  // less than rrt_time_cap_ms (a real-time stereo cycle spent 191 ms in 8 capped trees). No
-  // limit when the cap is 0 (lockstep: bit-identical runs).
-  const Clock::time_point t_trees = Clock::now();
-  const double trees_budget_ms = options_.geometry.rrt.time_cap_ms;
-  RrtResult rrt = rrt_.plan(p_rrt, rrt_goal, field);
+  // less than rrt_time_cap_ms on the budget clock (a real-time stereo cycle spent 191 ms in 8
+  // capped trees). No limit without a budget clock (lockstep: bit-identical runs) or when the
+  // cap is 0.
+  const core::WallClock* budget = request.budget_clock;
+  const Stopwatch trees(budget);
+  const double trees_budget_ms = budget != nullptr ? options_.geometry.rrt.time_cap_ms : 0.0;
+  RrtResult rrt = rrt_.plan(p_rrt, rrt_goal, field, budget);
   for (int k = 1; k < options_.rrt_attempts; ++k) {
-    if (trees_budget_ms > 0.0 && msSince(t_trees) >= trees_budget_ms) break;
-    RrtResult other = rrt_.plan(p_rrt, rrt_goal, field);
+    if (trees_budget_ms > 0.0 && trees.ms() >= trees_budget_ms) break;
+    RrtResult other = rrt_.plan(p_rrt, rrt_goal, field, budget);
     if (betterPath(other, rrt, request.map->grid(), options_.rrt_unknown_weight)) rrt = std::move(other);
   }
   res.rrt_status = rrt.status;
@@ -278,7 +288,7 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
   ctx.goal_W = request.goal_W;
   ctx.goal_tolerance_m = options_.goal_tolerance_m;
   ctx.time_horizon_s = options_.geometry.horizon.time_horizon_s;
-  ctx.p_vehicle_W = res.start_state.head<3>();
+  ctx.p_vehicle_W = core::position(res.start_state);
   ctx.t_now_ns = request.t_now_ns;
   if (res.frontier_choice) ctx.chosen_group = res.frontier_choice->group;
   res.horizon = horizon_->select(path, ctx);
@@ -286,7 +296,7 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
   const bool at_frontier = onFrontier(res.horizon.rule) || res.horizon.clipped_to_known;
   const double speed = res.horizon.v_W.norm();
   if (at_frontier && options_.frontier.approach_time_s > 0.0 && speed > 1e-6) {
-    const double d = (res.horizon.p_W - res.start_state.head<3>()).head<2>().norm();
+    const double d = (res.horizon.p_W - core::position(res.start_state)).head<2>().norm();
     const double cap = std::max(options_.geometry.speed.v_min_mps, d / options_.frontier.approach_time_s);
     if (speed > cap) res.horizon.v_W *= cap / speed;
   }
@@ -318,20 +328,20 @@ void NmpcPlanner::clipToKnownSpace(const TimedPath& path, const mapping::Distanc
 }
 
 PlanResult NmpcPlanner::plan(const PlanRequest& request) {
-  const Clock::time_point t0 = Clock::now();
+  const Stopwatch total(request.timing_clock);
   PlanResult res;
   res.seq = ++seq_;
   res.t_plan_ns = request.t_now_ns;
   res.goal_W = request.goal_W;
   const auto done = [&](const std::string& failure) {
     res.failure = failure;
-    res.timings.total_ms = msSince(t0);
+    res.timings.total_ms = total.ms();
     return res;
   };
   if (request.map == nullptr) return done("no map");
 
   // 1. Start state (thesis §4.1), at t_now + latency snapped to the previous plan's knot grid.
-  Clock::time_point t = Clock::now();
+  Stopwatch phase(request.timing_clock);
   const PlanResult* prev = request.previous;
   const core::Trajectory* warm = prev != nullptr && prev->feasible && options_.transcription.warm_start &&
                                          !prev->trajectory.empty()
@@ -342,23 +352,23 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   command.control_period_s = options_.control_period_s;
   res.start_state = predictStartState(dynamics_, request.x_now, request.t_now_ns,
                                       core::nsToSeconds(t_start_ns - request.t_now_ns), command);
-  res.timings.predict_ms = msSince(t);
+  res.timings.predict_ms = phase.ms();
   if (!res.start_state.allFinite()) return done("start state prediction is not finite");
 
   // 2. RRT, or the previous path when it is still clear (fast path).
-  t = Clock::now();
+  phase.restart();
   const std::string path_failure = findPath(request, res);
-  res.timings.rrt_ms = msSince(t);
+  res.timings.rrt_ms = phase.ms();
   if (!path_failure.empty()) return done(path_failure);
 
   // 3–4. Smoothing, time parametrisation, horizon point (thesis §4.2–4.3).
-  t = Clock::now();
+  phase.restart();
   const TimedPath path = smoothAndSelect(request, res);
-  res.timings.smoothing_ms = msSince(t);
+  res.timings.smoothing_ms = phase.ms();
   if (path.empty()) return done("smoothing produced an empty path");
 
   // 5. Direct transcription (thesis §4.3, eq. 4.1–4.2), seeded along the path to the horizon.
-  t = Clock::now();
+  phase.restart();
   TranscriptionProblem& problem = res.problem;
   problem.t_start_ns = t_start_ns;
   problem.x_initial = res.start_state;
@@ -376,18 +386,18 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   const double t_extra = onFrontier(res.horizon.rule) && off_path_m > 1e-6 ? off_path_m / v_cross : 0.0;
   problem.guide_duration_s = res.horizon.t_s + t_extra;
   problem.guide_p_W = guidePositions(path, res.horizon.t_s, res.horizon.p_W, t_extra, n);
-  TranscriptionResult tr = transcription_.solve(problem, warm);
+  TranscriptionResult tr = transcription_.solve(problem, warm, request.budget_clock);
   problem.field = nullptr;  // the result does not keep the map alive
   res.transcription = tr.stats;
   res.trajectory = std::move(tr.trajectory);
-  res.timings.transcription_ms = msSince(t);
+  res.timings.transcription_ms = phase.ms();
   if (!tr.feasible) return done("transcription: " + tr.stats.message);
 
   // 6. TVLQR gains (thesis §4.4, eq. 4.3–4.4).
-  t = Clock::now();
-  control::TvlqrResult gains = tvlqr_.solve(res.trajectory, makeLinearization(dynamics_), res.seq);
+  phase.restart();
+  control::TvlqrResult gains = tvlqr_.solve(res.trajectory, model::makeLinearization(dynamics_), res.seq);
   res.tvlqr = gains.stats;
-  res.timings.tvlqr_ms = msSince(t);
+  res.timings.tvlqr_ms = phase.ms();
   if (!gains.ok) return done("tvlqr: Riccati integration diverged");
   res.policy = std::move(gains.policy);
   res.feasible = true;

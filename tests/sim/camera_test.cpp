@@ -95,12 +95,13 @@ TEST_F(CameraTest, IntrinsicsAndHeader) {
   EXPECT_EQ(f.cy, 119.5);
   EXPECT_EQ(f.baseline_m, 0.12);
   EXPECT_EQ(f.header.t_sample_ns, 123);
-  EXPECT_EQ(f.p_CinW, Eigen::Vector3d(8.0, 9.6, 1.5));
-  // Camera z looks along the yaw, x to the right (-y_B), y down.
-  EXPECT_NEAR((f.R_CtoW.col(2) - Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0)).norm(), 0, 1e-15);
-  EXPECT_NEAR((f.R_CtoW.col(0) - Eigen::Vector3d(std::sin(0.3), -std::cos(0.3), 0)).norm(), 0, 1e-15);
-  EXPECT_NEAR((f.R_CtoW.col(1) - Eigen::Vector3d(0, 0, -1)).norm(), 0, 1e-15);
-  EXPECT_NEAR(f.R_CtoW.determinant(), 1.0, 1e-12);
+  // The gimballed left camera: at the vehicle, z along the yaw, x to the right (-y_B), y down.
+  const model::CameraPose left = model::StereoRig::leftPose({8.0, 9.6, 1.5}, 0.3);
+  EXPECT_EQ(left.p_CinW, Eigen::Vector3d(8.0, 9.6, 1.5));
+  EXPECT_NEAR((left.R_CtoW.col(2) - Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((left.R_CtoW.col(0) - Eigen::Vector3d(std::sin(0.3), -std::cos(0.3), 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((left.R_CtoW.col(1) - Eigen::Vector3d(0, 0, -1)).norm(), 0, 1e-15);
+  EXPECT_NEAR(left.R_CtoW.determinant(), 1.0, 1e-12);
   const std::uint64_t seq0 = f.header.seq;
   cam.render(456, {8.0, 9.6, 1.5}, 0.3, f);
   EXPECT_EQ(f.header.seq, seq0 + 1);
@@ -108,7 +109,7 @@ TEST_F(CameraTest, IntrinsicsAndHeader) {
 
 TEST_F(CameraTest, DepthMatchesRaycastForEveryPixel) {
   StereoCamera cam(hallway_, options_, 1);
-  const PinholeIntrinsics& k = cam.rig().intrinsics();
+  const model::PinholeIntrinsics& k = cam.rig().intrinsics();
   for (const Pose& pose : hallwayPoses()) {
     SCOPED_TRACE(pose.p.transpose());
     core::StereoFrame f;
@@ -116,7 +117,7 @@ TEST_F(CameraTest, DepthMatchesRaycastForEveryPixel) {
     cam.render(0, pose.p, pose.yaw, f, &truth);
     ASSERT_EQ(truth.depth.width, 320);
     ASSERT_EQ(truth.disparity.height, 240);
-    const CameraPose cp = StereoRig::leftPose(pose.p, pose.yaw);
+    const model::CameraPose cp = model::StereoRig::leftPose(pose.p, pose.yaw);
     const Eigen::Vector3d axis_W = cp.R_CtoW.col(2);
     int bad = 0;
     for (int v = 0; v < k.height; ++v) {
@@ -136,11 +137,11 @@ TEST_F(CameraTest, DepthMatchesRaycastForEveryPixel) {
 
 TEST_F(CameraTest, PointsProjectToTheirPixelInBothCameras) {
   StereoCamera cam(hallway_, options_, 1);
-  const StereoRig& rig = cam.rig();
-  const PinholeIntrinsics& k = rig.intrinsics();
+  const model::StereoRig& rig = cam.rig();
+  const model::PinholeIntrinsics& k = rig.intrinsics();
   for (const Pose& pose : hallwayPoses()) {
-    const CameraPose left = StereoRig::leftPose(pose.p, pose.yaw);
-    const CameraPose right = rig.rightPose(pose.p, pose.yaw);
+    const model::CameraPose left = model::StereoRig::leftPose(pose.p, pose.yaw);
+    const model::CameraPose right = rig.rightPose(pose.p, pose.yaw);
     EXPECT_NEAR((right.p_CinW - left.p_CinW).norm(), 0.12, 1e-15);
     EXPECT_NEAR((right.p_CinW - left.p_CinW).dot(left.R_CtoW.col(0)), 0.12, 1e-15);  // to the right
     for (double u = 3.25; u < k.width; u += 17.5) {
@@ -160,7 +161,7 @@ TEST_F(CameraTest, PointsProjectToTheirPixelInBothCameras) {
     }
   }
   // Behind the camera, and outside the image.
-  const CameraPose left = StereoRig::leftPose({8.0, 9.6, 1.5}, 0.0);
+  const model::CameraPose left = model::StereoRig::leftPose({8.0, 9.6, 1.5}, 0.0);
   EXPECT_FALSE(rig.project(left, {6.0, 9.6, 1.5}).has_value());
   EXPECT_FALSE(rig.project(left, {9.0, 12.0, 1.5}).has_value());
 }
@@ -294,9 +295,9 @@ TEST(CameraOptions, FromConfigValidates) {
   const auto ok = core::ConfigNode::parse("camera: {rate_hz: 100, width: 640, height: 480, baseline_m: 0.2}", "m.yaml");
   const CameraOptions o = CameraOptions::fromConfig(ok.child("camera"));
   EXPECT_EQ(o.rate_hz, 100.0);
-  EXPECT_EQ(o.width, 640);
-  EXPECT_EQ(o.baseline_m, 0.2);
-  EXPECT_EQ(o.hfov_rad, 1.5);
+  EXPECT_EQ(o.geometry.width, 640);
+  EXPECT_EQ(o.geometry.baseline_m, 0.2);
+  EXPECT_EQ(o.geometry.hfov_rad, 1.5);
   EXPECT_NE(o.describe().find("640x480"), std::string::npos);
   const auto bad = core::ConfigNode::parse("camera: {width: 8}", "m.yaml");
   try {

@@ -7,9 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "aerobat/core/modes.hpp"
 #include "aerobat/core/time.hpp"
 
 namespace aerobat::apps {
+
+/// Largest seed a run accepts (`--seed`, and `--seed` + runs - 1 of a campaign).
+inline constexpr long kMaxSeed = 2'000'000'000;
+/// Longest `monitor --duration`, s (a week; without --duration it runs until Ctrl-C).
+inline constexpr double kMaxMonitorDurationS = 7.0 * 24.0 * 3600.0;
 
 /// `--inject overrun:TASK:every=K:ms=M`: task TASK spends M extra ms on every K-th cycle.
 struct OverrunInjection {
@@ -20,13 +26,15 @@ struct OverrunInjection {
 
 struct RunArgs {
   std::string mission = "config/missions/default.yaml";
-  std::string clock = "realtime";  ///< realtime | lockstep
+  core::ClockKind clock = core::ClockKind::kRealtime;
   std::optional<unsigned long> seed;
   std::string out_dir;             ///< empty: no output files
   std::vector<std::string> sets;   ///< key=value overrides, in order
   std::vector<OverrunInjection> injections;
   bool no_dds = false;
   bool quiet = false;
+  /// --print-wiring[=text|mermaid]: print the stack's wiring and exit without flying.
+  enum class PrintWiring : std::uint8_t { kNone, kText, kMermaid } print_wiring = PrintWiring::kNone;
 };
 
 struct CampaignArgs {

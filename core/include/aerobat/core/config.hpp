@@ -6,6 +6,7 @@
 /// and which records every key read so that keys nobody read (typos, stale keys, unknown
 /// `--set` overrides) are rejected by rejectUnknownKeys() before anything starts.
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -16,6 +17,8 @@
 
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+
+#include "aerobat/core/enum_names.hpp"
 
 namespace aerobat::core {
 
@@ -34,7 +37,9 @@ class ConfigNode {
   static ConfigNode parse(const std::string& text, const std::string& origin);
 
   /// Apply `key.sub=value` (value parsed as YAML, so `[30,12,1.5]` is a list). Creates the
-  /// path when absent; rejectUnknownKeys() later rejects keys that no options struct reads.
+  /// path when absent; rejectUnknownKeys() later rejects keys that no options struct reads,
+  /// naming the whole key of the override. An empty value is an error (it would read as null:
+  /// the built-in default).
   void applyOverride(const std::string& assignment);
 
   [[nodiscard]] bool has(const std::string& key) const;
@@ -57,6 +62,12 @@ class ConfigNode {
   /// A string that must be one of `allowed`.
   [[nodiscard]] std::string getEnum(const std::string& key, const std::string& fallback,
                                     const std::vector<std::string>& allowed) const;
+  /// An enum spelled as one of `table`'s names (core/enum_names.hpp); the error lists them.
+  template <typename E, std::size_t N>
+  [[nodiscard]] E getEnum(const std::string& key, E fallback, const std::array<EnumName<E>, N>& table) const {
+    const std::string text = getEnum(key, std::string(enumName(table, fallback)), enumNames(table));
+    return *parseEnum(table, text);
+  }
   /// A list of exactly `n` numbers (n < 0: any length).
   [[nodiscard]] std::vector<double> getNumbers(const std::string& key, const std::vector<double>& fallback,
                                                int n) const;
@@ -82,6 +93,9 @@ class ConfigNode {
     std::filesystem::path dir;
     std::set<std::string> used;        // dotted keys read by a getter
     std::set<std::string> overridden;  // dotted keys set by applyOverride
+    /// Dotted keys an override created (its key, and groups that did not exist before it)
+    /// -> that override's whole key, for unknown-key errors.
+    std::map<std::string, std::string> set_by;
   };
   ConfigNode(YAML::Node node, std::shared_ptr<Context> ctx, std::string prefix)
       : node_(std::move(node)), ctx_(std::move(ctx)), prefix_(std::move(prefix)) {}
