@@ -5,3 +5,6 @@ aerobat_add_module(middleware
 
 # aerobat::dds: the IDL types of DESIGN.md §6 and a thin RAII wrapper over the Cyclone DDS C API.
 add_subdirectory(dds)
+
+# aerobat::mcap: the MCAP flight-log writer (no threads, no DDS; zstd/lz4/zlib only).
+add_subdirectory(mcap)

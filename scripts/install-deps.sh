@@ -9,6 +9,7 @@ PACKAGES=(
   libompl-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev libreaderwriterqueue-dev rt-tests
+  libzstd-dev liblz4-dev zlib1g-dev
   clang-format
 )
 
