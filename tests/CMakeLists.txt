@@ -18,6 +18,8 @@ aerobat_add_test_dir(planning LIBS aerobat::planning aerobat::sim Ceres::ceres a
 aerobat_add_test_dir(control LIBS aerobat::control aerobat::sim Ceres::ceres)
 # DDS wrapper and loopback exchange (TopicMeter, the monitor's accounting, lives in aerobat::app).
 aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)
+# MCAP writer: unit tests and the independent Node reader (tests/mcap/CMakeLists.txt).
+add_subdirectory(mcap)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
