@@ -12,7 +12,7 @@ writer=$1
 
 for tool in node npm; do
   if ! command -v "$tool" >/dev/null 2>&1; then
-    echo "SKIP: '$tool' is not installed (scripts/install-deps.sh installs nodejs and npm);" \
+    echo "SKIP: '$tool' is not installed (Debian: apt-get install nodejs npm);" \
          "the MCAP files were not checked by an independent reader"
     exit 77
   fi
