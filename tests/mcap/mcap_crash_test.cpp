@@ -11,17 +11,14 @@
 
 #include "aerobat/mcap/mcap_writer.hpp"
 #include "mcap_test_reader.hpp"
+#include "temp_dir.hpp"
 
 namespace aerobat::mcap {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path tempFile(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("aerobat_mcap_crash_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+using test::tempFile;
 
 std::string payload(std::uint32_t seq) {
   return R"({"seq":)" + std::to_string(seq) + R"(,"pad":"abcdefgh"})";

@@ -12,17 +12,14 @@
 #include <system_error>
 
 #include "mcap_structure.hpp"
+#include "temp_dir.hpp"
 
 namespace aerobat::mcap {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path tempFile(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("aerobat_mcap_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+using test::tempFile;
 
 std::string poseJson(std::uint32_t seq) {
   return R"({"timestamp":{"sec":)" + std::to_string(seq / 100) + R"(,"nsec":0},"frame_id":"world",)" +
