@@ -37,6 +37,8 @@ aerobat_add_test_dir(control LIBS aerobat::control aerobat::model Ceres::ceres)
 aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)
 # The layering of DESIGN.md §1 (link graph and includes).
 add_subdirectory(architecture)
+# MCAP writer: unit tests and the independent Node reader (tests/mcap/CMakeLists.txt).
+add_subdirectory(mcap)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
