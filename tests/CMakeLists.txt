@@ -11,7 +11,7 @@ endfunction()
 
 aerobat_add_test_dir(core LIBS aerobat::core)
 aerobat_add_test_dir(middleware LIBS aerobat::middleware)
-aerobat_add_test_dir(sim LIBS aerobat::sim Ceres::ceres)
+aerobat_add_test_dir(sim LIBS aerobat::sim Ceres::ceres aerobat_opencv)
 aerobat_add_test_dir(estimation LIBS aerobat::estimation aerobat::sim)
 aerobat_add_test_dir(mapping LIBS aerobat::mapping aerobat::sim aerobat_opencv aerobat_octomap)
 aerobat_add_test_dir(planning LIBS aerobat::planning aerobat::sim Ceres::ceres aerobat_ompl)

@@ -29,6 +29,10 @@ StereoCamera::StereoCamera(const World& world, const CameraOptions& options, std
       options_(options),
       rig_(options),
       textures_(SurfaceTextures::make()),
+      mask_(world.wallTexture()),
+      blank_wall_(textures_.wall.mean()),
+      blank_floor_(textures_.floor.mean()),
+      blank_ceiling_(textures_.ceiling.mean()),
       rng_(core::Rng::stream(seed, "camera")),
       columns_(static_cast<std::size_t>(options.width)),
       row_buffer_(static_cast<std::size_t>(options.width)) {
@@ -106,6 +110,9 @@ void StereoCamera::traceColumns(const CameraPose& pose) {
     const RayHit2D hit = world_.raycast2D(origin, c.dir_W, max_range);
     c.s_wall = std::max(hit.distance * c.inv_norm, kMinDepth);
     c.shade = std::abs(hit.normal_W.y()) > 0.5 ? kShadeAlongY : 1.0F;
+    c.hit_W = hit.point_W;
+    c.wall_u = hit.wall_u;
+    c.face_key = hit.face_key;
     // Pixel footprint on the wall: along u the column's angular width (1 / (fx (1 + xn^2)))
     // stretched by the incidence angle; along z simply s / fy.
     const double cos_inc = std::max(std::abs(c.dir_W.dot(hit.normal_W)), 0.05);
@@ -141,8 +148,9 @@ void StereoCamera::shadeRow(int row, const CameraPose& pose, std::uint8_t* out, 
     plane_level = plane_tex.levelFor(std::max(foot_minor, foot_major / plane_taps));
   }
   const Eigen::Vector2d origin = pose.p_CinW.head<2>();
-  const Texture& wall = textures_.wall;
   const double bf = rig_.baseline() * k.fx;
+  const bool masked = mask_.active();
+  const float blank_plane = floor_row ? blank_floor_ : blank_ceiling_;
   for (int u = 0; u < options_.width; ++u) {
     const Column& c = columns_[static_cast<std::size_t>(u)];
     float v = 0.0F;
@@ -150,23 +158,24 @@ void StereoCamera::shadeRow(int row, const CameraPose& pose, std::uint8_t* out, 
     if (c.s_wall <= s_plane) {
       s = c.s_wall;
       const double z = std::clamp(cam_z - yn * s, 0.0, ceiling_z);
-      const Texture::Level& lv = wall.level(c.level);
-      int y0 = 0, y1 = 0;
-      float ay = 0.0F;
-      Texture::Level::wrap(z, lv.inv_texel, lv.maskY(), y0, y1, ay);
-      const float* r0 = lv.row(y0);
-      const float* r1 = lv.row(y1);
-      for (int t = 0; t < c.taps; ++t) v += lv.blend(c.tap_x0[t], c.tap_x1[t], c.tap_ax[t], r0, r1, ay);
-      v *= c.shade / static_cast<float>(c.taps);
+      if (masked && !mask_.wallTextured(c.face_key, c.wall_u, Eigen::Vector3d(c.hit_W.x(), c.hit_W.y(), z))) {
+        v = blank_wall_ * c.shade;
+      } else {
+        v = wallShade(c, z);
+      }
     } else {
       s = s_plane;
       const Eigen::Vector2d p = origin + s * c.h_W;
-      const double step = foot_major / (plane_taps * c.inv_norm);
-      for (int t = 0; t < plane_taps; ++t) {
-        const Eigen::Vector2d q = p + ((t + 0.5) - 0.5 * plane_taps) * step * c.dir_W;
-        v += plane_tex.sample(q.x(), q.y(), plane_level);
+      if (masked && !mask_.planeTextured(!floor_row, Eigen::Vector3d(p.x(), p.y(), floor_row ? 0.0 : ceiling_z))) {
+        v = blank_plane;
+      } else {
+        const double step = foot_major / (plane_taps * c.inv_norm);
+        for (int t = 0; t < plane_taps; ++t) {
+          const Eigen::Vector2d q = p + ((t + 0.5) - 0.5 * plane_taps) * step * c.dir_W;
+          v += plane_tex.sample(q.x(), q.y(), plane_level);
+        }
+        v /= static_cast<float>(plane_taps);
       }
-      v /= static_cast<float>(plane_taps);
     }
     row_buffer_[static_cast<std::size_t>(u)] = v;
     if (depth != nullptr) {
@@ -176,6 +185,18 @@ void StereoCamera::shadeRow(int row, const CameraPose& pose, std::uint8_t* out, 
   }
   if (options_.pixel_noise_sigma > 0.0) addPixelNoise();
   for (int u = 0; u < options_.width; ++u) out[u] = toU8(row_buffer_[static_cast<std::size_t>(u)]);
+}
+
+float StereoCamera::wallShade(const Column& c, double z) const noexcept {
+  const Texture::Level& lv = textures_.wall.level(c.level);
+  int y0 = 0, y1 = 0;
+  float ay = 0.0F;
+  Texture::Level::wrap(z, lv.inv_texel, lv.maskY(), y0, y1, ay);
+  const float* r0 = lv.row(y0);
+  const float* r1 = lv.row(y1);
+  float v = 0.0F;
+  for (int t = 0; t < c.taps; ++t) v += lv.blend(c.tap_x0[t], c.tap_x1[t], c.tap_ax[t], r0, r1, ay);
+  return v * (c.shade / static_cast<float>(c.taps));
 }
 
 void StereoCamera::addPixelNoise() noexcept {

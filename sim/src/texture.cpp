@@ -162,6 +162,12 @@ int Texture::levelFor(double footprint_m) const noexcept {
   return std::min(l, levels() - 1);
 }
 
+float Texture::mean() const noexcept {
+  double sum = 0.0;
+  for (const float v : levels_[0].texels) sum += v;
+  return static_cast<float>(sum / static_cast<double>(levels_[0].texels.size()));
+}
+
 SurfaceTextures SurfaceTextures::make() { return {makeWall(), makeFloor(), makeCeiling()}; }
 
 }  // namespace aerobat::sim

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace aerobat::sim {
 
@@ -171,7 +172,15 @@ std::string World::describe() const {
      << width_ * res_ << " x " << height_ * res_ << " m), origin (" << origin_W_.x() << ", " << origin_W_.y()
      << "), wall height " << wall_height_ << " m, " << free_cells << " free cells, " << landmarks_W_.size()
      << " landmarks";
+  if (!wall_texture_.full()) os << ", " << wall_texture_.describe();
   return os.str();
+}
+
+World World::withWallTexture(WallTextureOptions texture) const {
+  texture.validate();
+  World w = *this;
+  w.wall_texture_ = std::move(texture);
+  return w;
 }
 
 }  // namespace aerobat::sim

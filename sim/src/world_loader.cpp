@@ -11,8 +11,9 @@ namespace {
 
 using core::ConfigNode;
 
-const std::vector<std::string> kWorldKeys = {"image",      "resolution", "origin", "negate",      "occupied_thresh",
-                                             "free_thresh", "mode",       "wall_height", "landmarks", "description"};
+const std::vector<std::string> kWorldKeys = {"image",       "resolution", "origin",      "negate",
+                                             "occupied_thresh", "free_thresh", "mode",  "wall_height",
+                                             "landmarks",   "description", "wall_texture"};
 
 void rejectUnknownWorldKeys(const ConfigNode& cfg) {
   for (const auto& kv : cfg.yaml()) {
@@ -65,6 +66,23 @@ std::vector<Eigen::Vector3d> readLandmarks(const ConfigNode& cfg, const Eigen::V
   return out;
 }
 
+/// `wall_texture`, with its explicit patches checked against the world's box.
+WallTextureOptions readWallTexture(const ConfigNode& cfg, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+                                   double wall_height) {
+  const ConfigNode node = cfg.child("wall_texture");
+  WallTextureOptions t = WallTextureOptions::fromConfig(node);
+  for (std::size_t i = 0; i < t.patches.size(); ++i) {
+    const Eigen::Vector3d& c = t.patches[i].center_W;
+    if (c.x() < lo.x() || c.x() > hi.x() || c.y() < lo.y() || c.y() > hi.y() || c.z() < 0.0 || c.z() > wall_height) {
+      std::ostringstream os;
+      os << "entry " << i << ": centre [" << c.x() << ", " << c.y() << ", " << c.z() << "] lies outside the world (x "
+         << lo.x() << " to " << hi.x() << ", y " << lo.y() << " to " << hi.y() << ", z 0 to " << wall_height << ")";
+      node.fail("patches", os.str());
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 World World::loadFile(const std::filesystem::path& yaml_path) { return fromConfig(ConfigNode::loadFile(yaml_path)); }
@@ -113,9 +131,12 @@ World World::fromConfig(const ConfigNode& cfg) {
   const Eigen::Vector2d origin_W(origin[0], origin[1]);
   const Eigen::Vector2d hi = origin_W + res * Eigen::Vector2d(static_cast<double>(img.width), static_cast<double>(img.height));
   auto landmarks = readLandmarks(cfg, origin_W, hi, wall_height);
+  WallTextureOptions texture = readWallTexture(cfg, origin_W, hi, wall_height);
   try {
-    return fromOccupancy(img.width, img.height, res, origin_W, std::move(occ), wall_height, std::move(landmarks),
-                         cfg.file());
+    World w = fromOccupancy(img.width, img.height, res, origin_W, std::move(occ), wall_height, std::move(landmarks),
+                            cfg.file());
+    w.wall_texture_ = std::move(texture);
+    return w;
   } catch (const core::ConfigError& e) {
     cfg.fail("image", e.what());
   }

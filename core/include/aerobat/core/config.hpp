@@ -123,6 +123,9 @@ template <>
 inline std::string ConfigNode::typeName<std::vector<double>>() { return "a list of numbers"; }
 template <>
 inline std::string ConfigNode::typeName<std::vector<std::string>>() { return "a list of strings"; }
+/// get<YAML::Node>: any value, for readers that walk nested lists themselves (and so mark the key read).
+template <>
+inline std::string ConfigNode::typeName<YAML::Node>() { return "a YAML value"; }
 
 /// Join strings with ", " (for "allowed: ..." messages).
 std::string joinWords(const std::vector<std::string>& words);

@@ -20,6 +20,7 @@
 #include "aerobat/core/sensor_data.hpp"
 #include "aerobat/sim/camera_rig.hpp"
 #include "aerobat/sim/sensor_options.hpp"
+#include "aerobat/sim/surface_patch_mask.hpp"
 #include "aerobat/sim/texture.hpp"
 #include "aerobat/sim/world.hpp"
 
@@ -45,7 +46,8 @@ struct StereoTruth {
   ImageF32 disparity;  ///< px, b f / z (thesis eq. 2.4)
 };
 
-/// Renders stereo pairs of one world. Holds the world by reference (it must outlive the
+/// Renders stereo pairs of one world, textured as World::wallTexture() says (blank outside the
+/// patches of a feature-poor world). Holds the world by reference (it must outlive the
 /// camera), the textures and the pixel-noise generator.
 /// Thread safety: not thread-safe (the noise generator and frame counter change with each
 /// render); call from one thread, the sim task.
@@ -80,16 +82,25 @@ class StereoCamera {
     int taps = 1;
     int level = 0;
     float shade = 1.0F;
+    Eigen::Vector2d hit_W = Eigen::Vector2d::Zero();  ///< wall point hit (feature-poor mask)
+    double wall_u = 0.0;                              ///< its along-wall coordinate
+    std::int64_t face_key = 0;                        ///< and face
   };
   void renderView(const CameraPose& pose, core::ImageU8& image, StereoTruth* truth);
   void traceColumns(const CameraPose& pose);
   void shadeRow(int row, const CameraPose& pose, std::uint8_t* out, float* depth, float* disparity);
+  /// Textured wall grey at height z (m) in column c: its taps at its mip level, shaded.
+  [[nodiscard]] float wallShade(const Column& c, double z) const noexcept;
   void addPixelNoise() noexcept;
 
   const World& world_;
   CameraOptions options_;
   StereoRig rig_;
   SurfaceTextures textures_;
+  SurfacePatchMask mask_;  ///< feature-poor worlds: which surface points keep their texture
+  float blank_wall_ = 0.0F;     ///< grey of blank surfaces: each texture's mean
+  float blank_floor_ = 0.0F;
+  float blank_ceiling_ = 0.0F;
   core::Rng rng_;
   std::vector<float> noise_table_;  ///< unit-variance Gaussian samples, indexed by random bits
   std::vector<Column> columns_;     ///< per-column ray results of the view being rendered

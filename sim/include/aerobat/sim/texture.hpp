@@ -58,6 +58,8 @@ class Texture {
   /// Period of the tiling, m.
   [[nodiscard]] double periodU() const noexcept { return levels_[0].width * levels_[0].texel_m; }
   [[nodiscard]] double periodV() const noexcept { return levels_[0].height * levels_[0].texel_m; }
+  /// Mean grey level of the base texture (the blank of feature-poor surfaces).
+  [[nodiscard]] float mean() const noexcept;
   /// Mip level whose texel best matches a footprint of `footprint_m` per pixel.
   [[nodiscard]] int levelFor(double footprint_m) const noexcept;
   /// Bilinear sample at (u, v) metres, wrapping, at mip level `l`.

@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "aerobat/core/config.hpp"
+#include "aerobat/sim/wall_texture_options.hpp"
 
 namespace aerobat::sim {
 
@@ -58,7 +59,8 @@ class World {
  public:
   /// Load a map_server YAML (`image`, `resolution`, `origin`, `negate`, `occupied_thresh`,
   /// `free_thresh`, optional `mode`: trinary|scale) plus `wall_height` and optional
-  /// `landmarks` ([[x, y, z], ...]) and `description`. Pixels map to occupancy as map_server
+  /// `landmarks` ([[x, y, z], ...]), `description` and `wall_texture` (wall_texture_options.hpp;
+  /// explicit patches must lie in the world). Pixels map to occupancy as map_server
   /// does: p = (maxval - v) / maxval (or v / maxval with negate), occupied if
   /// p > occupied_thresh, free if p < free_thresh, unknown otherwise; unknown counts as
   /// occupied in the true world. Throws core::ConfigError naming the file and key.
@@ -96,6 +98,12 @@ class World {
   }
   /// Landmarks (points on walls) in W, in file order; the index is the landmark id.
   [[nodiscard]] const std::vector<Eigen::Vector3d>& landmarks() const noexcept { return landmarks_W_; }
+  /// How walls, floor and ceiling are textured (full texture unless the world or a mission
+  /// makes it feature-poor).
+  [[nodiscard]] const WallTextureOptions& wallTexture() const noexcept { return wall_texture_; }
+  /// A copy of this world with another texture (a mission's `world_texture` override).
+  /// Throws core::ConfigError when `texture` fails WallTextureOptions::validate().
+  [[nodiscard]] World withWallTexture(WallTextureOptions texture) const;
   /// File (or name) the world came from.
   [[nodiscard]] const std::string& source() const noexcept { return source_; }
   /// One-line summary for the start-up printout.
@@ -146,6 +154,7 @@ class World {
   double wall_height_ = 0.0;
   std::vector<std::uint8_t> occ_;
   std::vector<Eigen::Vector3d> landmarks_W_;
+  WallTextureOptions wall_texture_;
   std::string source_;
   // Per row: nearest occupied / free column at or left of / right of each column (-1 or
   // width_ when none). In one row the distance to a cell grows with its column distance, so
