@@ -7,7 +7,7 @@
 # SCHED_FIFO and take effect only where it is permitted.
 # - Control outranks the sim: the sim stands in for the physical world and renders stereo
 #   frames for several ms inside its cycle; at a lower control priority that delayed control
-#   past its deadline (docs/realtime.md, CPU placement). Running first at a shared release,
+#   past its deadline (docs/realtime.md, estimation in real time). Running first at a shared release,
 #   control uses the previous cycle's estimate — as in lockstep, where the estimate becomes
 #   visible at release + its deadline.
 # - Estimation on CPU 1 for every estimator: on CPU 0 it waits behind the sim's stereo render.

@@ -1,10 +1,9 @@
 # The default mission of `aerobat run` / `make run`: the most complete configuration that
-# works at this point (DESIGN.md §5), and the sustained real-time run of the README. A lap of
-# the circuit (four left corners, ~165 m, ~34 s of flight), navigated by stereo vision alone:
-# the S-UKF-LG stereo-inertial estimate, an OctoMap built from the stereo camera on that
-# estimate, and the frontier horizon with map prediction. The lap is flown in a map it has
-# never seen. Lockstep, seeds 1-30: 27/30 (README, default mission). The thesis' own mission
-# is hallway.yaml.
+# works at this point (DESIGN.md §5), and the sustained real-time run (docs/realtime.md). A lap
+# of the circuit (four left corners, ~165 m), navigated by stereo vision alone: the S-UKF-LG
+# stereo-inertial estimate, an OctoMap built from the stereo camera on that estimate, and the
+# frontier horizon with map prediction. The lap is flown in a map it has never seen. Success
+# rate: docs/results.md, the default mission. The thesis' own mission is hallway.yaml.
 name: default
 world: ../worlds/circuit.yaml
 airframe: ../airframes/edge540.yaml

@@ -6,9 +6,10 @@ namespace aerobat::model {
 
 namespace {
 // f does not depend on the position (the wind is uniform), so the three position columns
-// of A are zero and the Jet only carries the other 13 states and the 4 inputs (~20 % faster
-// than 20 derivatives; tests/model/linearization_test.cpp checks A against finite
-// differences, position columns included).
+// of A are zero and the Jet only carries the other 13 states and the 4 inputs (cheaper than
+// 20 derivatives: docs/benchmarks.md, costs quoted in code comments;
+// tests/model/linearization_test.cpp checks A against finite differences, position columns
+// included).
 constexpr int kFirst = core::sx::kEuler;
 constexpr int kFree = core::kStateDim - kFirst + core::kInputDim;  // 17
 using Jet = ceres::Jet<double, kFree>;

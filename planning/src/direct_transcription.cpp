@@ -263,7 +263,8 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   // when a round stalled (converged or lost momentum) while infeasible: after a round merely
   // cut short by the iteration cap, the first-order update λ += μ c would shift the target
   // of the zero-cost problem to −c instead of 0.
-  double radius = kInitialTrustRegionRadius;  // measured: smaller starting radii for warm starts cost iterations
+  // Smaller starting radii for warm starts cost iterations (docs/benchmarks.md, solver tuning).
+  double radius = kInitialTrustRegionRadius;
   for (int round = 0; round < options_.al_rounds && !feasible(m); ++round) {
     double remaining_s = 0.0;
     if (capped) {

@@ -255,9 +255,9 @@ std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
     }
   }
   // Best of N within one tree's time cap: a further tree starts only while the phase has used
-  // less than rrt_time_cap_ms on the budget clock (a real-time stereo cycle spent 191 ms in 8
-  // capped trees). No limit without a budget clock (lockstep: bit-identical runs) or when the
-  // cap is 0.
+  // less than rrt_time_cap_ms on the budget clock, or N capped trees can overrun the cycle
+  // (docs/realtime.md, observed map in real time). No limit without a budget clock (lockstep:
+  // bit-identical runs) or when the cap is 0.
   const core::WallClock* budget = request.budget_clock;
   const Stopwatch trees(budget);
   const double trees_budget_ms = budget != nullptr ? options_.geometry.rrt.time_cap_ms : 0.0;

@@ -6,8 +6,9 @@
 //    one round trip (two hand-offs).
 // Pinning is reported in the label ("pinned" or "unpinned"). Both threads also ask for
 // SCHED_FIFO 10 (granted to root): on a shared 2-core machine a spinning benchmark thread that
-// loses its CPU to a compile job turns a ~1 µs round trip into a scheduler time slice, so
-// without it the figures measure the load, not the queues ("fifo" in the label when granted).
+// loses its CPU to a compile job turns a sub-microsecond round trip into a scheduler time
+// slice (docs/benchmarks.md, runtime primitives), so without it the figures measure the load,
+// not the queues ("fifo" in the label when granted).
 #include <benchmark/benchmark.h>
 #include <pthread.h>
 #include <sched.h>

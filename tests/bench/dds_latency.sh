@@ -10,7 +10,7 @@
 # SCHED_FIFO is permitted -- once more under `chrt -f 20` (below every flight task). Its
 # --trace file says when the slow samples were published: the share that falls within 5 ms
 # after a planning release (run time a multiple of 200 ms) or a map publication (of 1 s) is
-# printed (README, DDS latency).
+# printed (docs/realtime.md, latency: IMU to command, and over DDS).
 # Usage: dds_latency.sh BUILD_DIR OUT_DIR   (run by `make bench`).
 set -euo pipefail
 build=${1:-build/release}

@@ -198,8 +198,9 @@ TEST_F(FrontEndOnHallway, TracksFollowTheTrueScenePoints) {
   std::cout << "temporal: " << 100.0 * within_1px / checked << " % of " << checked
             << " tracks within 1 px of the true point after 10 frames, median " << errors[errors.size() / 2]
             << " px, 90 % " << errors[errors.size() * 9 / 10] << " px\n";
-  // Translation-only KLT drifts while the near walls loom by ~10 % per frame: ~0.2 px per frame,
-  // a random walk. A regression guard on today's figures (median 0.7 px, 63 % within 1 px).
+  // Translation-only KLT drifts while the near walls loom by ~10 % per frame (a random walk per
+  // frame). A regression guard on the figures measured when it was written (docs/benchmarks.md,
+  // timing in the test harness: stereo front end).
   EXPECT_GT(checked, 150);
   EXPECT_LT(errors[errors.size() / 2], 1.0);
   EXPECT_GT(within_1px, checked / 2);

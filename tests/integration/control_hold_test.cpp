@@ -126,8 +126,9 @@ PolicyPtr constantPolicy(std::uint64_t seq, core::TimeNs t_start_ns) {
 }
 
 TEST(ControlTask, APolicyArrivingBeforeThePreviousOneStartedDoesNotDisplaceIt) {
-  // Real-time timing: each plan is published ~7 ms after its 5 Hz release, starting at release +
-  // latency rounded up to the previous plan's knots, i.e. after the next plan has arrived.
+  // Real-time timing: each plan is published milliseconds after its 5 Hz release, starting at
+  // release + latency rounded up to the previous plan's knots, i.e. after the next plan has
+  // arrived (docs/benchmarks.md, timing in the test harness).
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {});
   auto ch = std::make_unique<Channels>();
   Wiring w;

@@ -156,16 +156,16 @@ TEST(DdsMonitor, SeesEveryTopicAtItsNominalRateFromARealtimeRun) {
   const std::string summary = readFile(dir / "out" / "summary.json");
   ASSERT_NE(summary.find("\"dds\":true"), std::string::npos) << summary;
 
-  // Nominal rates (README "DDS topics"): the producing task's rate for the streams, the
+  // Nominal rates (docs/dds.md, topic table): the producing task's rate for the streams, the
   // planning rate for trajectories, dds.map_hz (1) for map and frontiers, dds.task_stats_hz (2).
   const std::vector<std::pair<std::string, double>> nominal = {
       {"aerobat/state/truth", 100.0}, {"aerobat/state/estimate", 100.0}, {"aerobat/control", 100.0},
       {"aerobat/trajectory", 5.0},    {"aerobat/map", 1.0},              {"aerobat/frontiers", 1.0},
       {"aerobat/task_stats", 2.0}};
 #if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-  // Sanitizer builds run the planner 5-15x slower than its 200 ms deadline (170-600 ms cycles
-  // under TSan with a second test beside it), so the trajectory rate is the planner's, not
-  // the telemetry's: rates are asserted in the release build only.
+  // Sanitizer builds run the planner slower than its deadline (docs/benchmarks.md, timing
+  // under sanitizers), so the trajectory rate is the planner's, not the telemetry's: rates are
+  // asserted in the release build only.
   constexpr bool kCheckRates = false;
 #else
   constexpr bool kCheckRates = true;

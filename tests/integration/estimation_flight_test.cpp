@@ -71,8 +71,8 @@ TEST(EstimationFlight, UkfHallwayReachesTheGoalWithBoundedPositionError) {
   EXPECT_EQ(s.estimator, core::EstimatorKind::kUkf);
   EXPECT_EQ(s.divergences, 0u);
   EXPECT_EQ(s.frames_dropped, 0u);
-  // Measured (seed 1): RMSE 0.146 m, final 0.313 m over the 10.8 s flight (README: 20 seeds,
-  // RMSE up to 0.33 m); the bounds leave a margin for other machines' floating point.
+  // The bounds leave a margin over the measured figures (docs/estimation.md, the test flights)
+  // for other machines' floating point.
   EXPECT_GT(s.position_rmse_m, 0.0) << "the estimate is not the truth";
   EXPECT_LT(s.position_rmse_m, 0.35);
   EXPECT_LT(s.final_position_error_m, 0.6);
@@ -90,9 +90,9 @@ TEST(EstimationFlight, UkfHallwayReachesTheGoalWithBoundedPositionError) {
 TEST(EstimationFlight, DefaultMissionFliesTheLapOnStereoAloneInAMapItBuilds) {
   // config/missions/default.yaml: the circuit's 165 m lap on the S-UKF-LG estimate, in an
   // OctoMap built from the stereo camera on that estimate, with the frontier horizon. The map
-  // lives in the estimate's frame, so the drift that made the known-map lap fail (6/10 seeds)
-  // is largely shared by map and vehicle. Measured (seed 1): reached after 34.4 s, RMSE
-  // 0.26 m, final error 0.30 m, 167/171 solves feasible (README: 27/30 seeds).
+  // lives in the estimate's frame, so the drift that makes a known-map lap fail is largely
+  // shared by map and vehicle (docs/results.md, the default mission; this seed's figures in
+  // docs/estimation.md, the test flights).
   const Mission m = loadMission(sourceDir() / "config/missions/default.yaml", {}, 1);
   ASSERT_EQ(m.estimator, core::EstimatorKind::kUkf);
   ASSERT_EQ(m.sensor, core::SensorKind::kStereo);
@@ -122,9 +122,8 @@ TEST(EstimationFlight, ImuOnlyErrorGrowsFarBeyondUkfOverTheSameFlight) {
   const ErrorSeries eu = errors(ukf_log), ei = errors(imu_log);
   ASSERT_FALSE(eu.t_s.empty());
   ASSERT_FALSE(ei.t_s.empty());
-  // Same seed: same start, same IMU noise until the flights part. Compare over the time both flew
-  // (the IMU-only flight hits a wall at 4.66 s). Measured: RMS 1.00 m vs 0.022 m, error at
-  // 4.66 s 2.34 m vs 0.039 m.
+  // Same seed: same start, same IMU noise until the flights part. Compare over the time both
+  // flew (the IMU-only flight hits a wall first; figures in docs/estimation.md, the test flights).
   const double t_common = std::min(eu.t_s.back(), ei.t_s.back());
   ASSERT_GT(t_common, 1.5);
   EXPECT_GT(rmsUntil(ei, t_common), 3.0 * rmsUntil(eu, t_common));
@@ -182,10 +181,10 @@ TEST(EstimationFlight, UkfRunsOnTheRealtimeExecutorThreads) {
               static_cast<unsigned long>(est->cycles), log.estimates.size());
   // 150 releases in 1.5 s; under TSan a frame cycle takes longer than many periods (overruns).
   EXPECT_GE(est->cycles, 5u);
-  // Under a sanitizer with other tests beside it, a frame update takes hundreds of ms: the
-  // vehicle flies on stale estimates and collides after 0.8 s with 1-3 estimates published
-  // (measured, ctest -j 3 under TSan). There the test is for the race detector, and one
-  // delivered estimate proves the wiring; the release build asserts the count.
+  // Under a sanitizer with other tests beside it a frame update takes far longer than the
+  // period: the vehicle flies on stale estimates and collides early with few estimates
+  // published (docs/benchmarks.md, timing under sanitizers). There the test is for the race
+  // detector, and one delivered estimate proves the wiring; the release build asserts the count.
 #if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
   constexpr std::size_t kMinEstimates = 1;
 #else

@@ -118,8 +118,8 @@ RunSummary flyLockstep(const Mission& m, FlightLog& log) {
 }
 
 TEST(MappingFlight, LidarFrontierMidpointHallwayReachesTheGoal) {
-  // Seed 2: one of the seeds this method reaches the goal with (not all do yet: see README,
-  // Table 6.1); the test guards the closed loop, not the success rate.
+  // Seed 2: one of the seeds this method reaches the goal with (the success rate is in
+  // docs/results.md, Table 6.1); the test guards the closed loop, not the success rate.
   const Mission m = loadMission(hallway(), {"map=observed", "sensor=lidar", "planner.horizon=frontier_midpoint"}, 2);
   FlightLog log;
   const RunSummary s = flyLockstep(m, log);
@@ -141,9 +141,9 @@ TEST(MappingFlight, LidarFrontierMidpointHallwayReachesTheGoal) {
 TEST(MappingFlight, LidarFrontierMidpointFindsTheWayRoundAThickWall) {
   // u_turn: the goal lies 7 m south of the start, behind a 3.5 m wall the forward sensor
   // cannot see. Through unknown space counted as free the RRT to the goal cuts through that
-  // wall or turns back behind the start; with the thesis' choice (frontier_choice rrt) this
-  // flight collided on all of seeds 1-10. The cost chooser keeps to the corridor, and the
-  // known-space field keeps every plan in seen free space.
+  // wall or turns back behind the start, so the thesis' choice (frontier_choice rrt) collides
+  // here (docs/mapping.md, frontier choice by cost). The cost chooser keeps to the corridor,
+  // and the known-space field keeps every plan in seen free space.
   const Mission m = loadMission((sourceDir() / "config/missions/u_turn.yaml").string(),
                                 {"map=observed", "sensor=lidar", "planner.horizon=frontier_midpoint"}, 1);
   ASSERT_TRUE(m.nmpc.known_space);
@@ -156,10 +156,8 @@ TEST(MappingFlight, LidarFrontierMidpointFindsTheWayRoundAThickWall) {
 
 TEST(MappingFlight, StereoFrontierMidpointColdStartsRoundTheUTurn) {
   // Stereo sees the end of the thick wall late. With warm starts (the previous plan shifted in
-  // time; 1772aad, frontier approach 0.8 s) this seed aimed at that wall end, spent 132
-  // iterations on each of 5 cycles without a feasible plan and flew into it (23 of 29 solves
-  // feasible). Seeded from the RRT guide every cycle it turns round the wall (41f1b68: 50 of
-  // 53 solves feasible, min clearance 0.86 m).
+  // time) this seed aimed at that wall end and flew into it; seeded from the RRT guide every
+  // cycle it turns round the wall (docs/mapping.md, seeds and figures behind the tests).
   const Mission m = loadMission((sourceDir() / "config/missions/u_turn.yaml").string(),
                                 {"map=observed", "sensor=stereo", "planner.horizon=frontier_midpoint"}, 5);
   ASSERT_FALSE(m.nmpc.transcription.warm_start);

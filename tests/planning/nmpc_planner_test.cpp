@@ -158,8 +158,8 @@ TEST_F(NmpcPlannerTest, SameSeedAndInputsGiveIdenticalCycles) {
 
 /// Receding-horizon flights through the L corridor to within 1 m of the goal (6 RRT seeds):
 /// plan every 0.2 s, fly the policy at 100 Hz (model::rk4Step). A second planner with warm
-/// starts off gets the same requests. (In steady straight flight both need 3–4 LM
-/// iterations; warm starts save in the corner and the final approach.)
+/// starts off gets the same requests. (Warm starts save in the corner and the final
+/// approach, not in steady straight flight: docs/benchmarks.md, solver tuning.)
 TEST_F(NmpcPlannerTest, ClosedLoopFlightTurnsTheCornerAndWarmStartsSaveIterations) {
   const model::FixedWingDynamics dyn(airframe_);
   NmpcOptions cold_options = deterministicOptions();
@@ -213,7 +213,8 @@ TEST_F(NmpcPlannerTest, ClosedLoopFlightTurnsTheCornerAndWarmStartsSaveIteration
 /// frontier_prediction (thesis §6.4.3) in known space: the corridor's vertical leg is unknown
 /// beyond y = 5.5 in the current map, the RRT is grown in the full (predicted) map. The horizon
 /// is where the path crosses the frontier, pushed across it into known space -- not moved back
-/// along the path, which round a corner put it next to the vehicle (hallway seeds 2, 8, 9).
+/// along the path, which round a corner put it next to the vehicle (docs/mapping.md, known
+/// space; the seeds in "seeds and figures behind the tests").
 TEST_F(NmpcPlannerTest, FrontierIntersectionHorizonIsPushedAcrossTheFrontier) {
   OccupancyGrid2D current = lCorridor();
   for (int r = 0; r < current.height(); ++r) {

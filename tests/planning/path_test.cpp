@@ -173,7 +173,7 @@ TEST(TimedPath, MinClearanceIsTheSmallestSampleDistance) {
 
 /// The cold-start guide: on the path up to the horizon time, then straight to an off-path
 /// point. A horizon time whose last knot time t N / N rounds above t once gave a 0/0 knot
-/// (NaN) with no off-path part: 2.3 % of stereo hallway solves started from a NaN seed.
+/// (NaN) with no off-path part (docs/results.md, failure analyses of the hallway cells).
 TEST(GuidePositions, FollowThePathThenGoStraightAndStayFiniteWhenTheKnotTimeRoundsUp) {
   const TimedPath tp(hallwayPath(), speed());
   constexpr int kN = 10;

@@ -83,7 +83,7 @@ struct Mission {
   estimation::EstimatorOptions estimation;
   /// planner.estimation_margin_m: added to the RRT and transcription clearance radii because
   /// the plan is made around the estimate, not the true position (default 0, off:
-  /// docs/results.md, estimation margin).
+  /// docs/estimation.md, planner.estimation_margin_m).
   double estimation_margin_m = 0.0;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name

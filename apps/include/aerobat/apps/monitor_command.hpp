@@ -16,8 +16,8 @@
 /// - `--trace FILE`: also write one CSV row per received sample, `topic,seq,t_sample_ns,
 ///   t_publish_ns,t_receive_ns` (CLOCK_MONOTONIC of this host; t_sample is the run's epoch + the
 ///   sample's run time, so the truth sample of seq 1 gives the epoch), to find when in a run the
-///   latency tail happens (README, DDS latency). The file is opened before DDS starts; failure
-///   is an error.
+///   latency tail happens (docs/realtime.md, where the state topic's latency tail comes from).
+///   The file is opened before DDS starts; failure is an error.
 /// Exit code 0 when at least one sample was received, 1 when nothing was.
 ///
 /// Threads: runs on the calling thread (one DDS waitset loop); Cyclone's own threads receive.

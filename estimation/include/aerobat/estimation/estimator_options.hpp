@@ -50,7 +50,8 @@ struct FrontEndOptions {
 struct UpdaterOptions {
   /// Pixel standard deviation of each coordinate, both cameras. 0.5 px matches the landmark
   /// camera (sim default) and is conservative for the KLT front end on rendered images, whose
-  /// white residual is ~0.2 px but which also has slowly varying biases.
+  /// white residual is well below it (docs/benchmarks.md, costs quoted in code comments) but
+  /// which also has slowly varying biases.
   double feature_noise_px = 0.5;
   double chi2_confidence = 0.95;   ///< gate on the projected residual of each feature
   /// Scaled unscented transform: sigma points at +-alpha sqrt(n + kappa) standard deviations.

@@ -22,7 +22,7 @@
 ///  3. H_p = J [R_L^T; R_R^T] analytically (eq. 5.12); residual r = y - y_ukf; projection onto
 ///     the left null space A of H_p (eq. 5.13): 4m - 3 rows, noise unchanged. Done implicitly
 ///     through Q_f, the thin Householder Q of H_p (A A^T = I - Q_f Q_f^T), which keeps H_x
-///     block-diagonal and the per-feature cost ~5x lower than forming A^T H_x;
+///     block-diagonal and the per-feature cost well below forming A^T H_x (docs/benchmarks.md);
 ///  4. chi^2 gate at `chi2_confidence` on 4m - 3 degrees of freedom with S = A^T C A,
 ///     C = H_x P H_x^T + sigma^2 I, evaluated as r^T (C^-1 - C^-1 H_p (H_p^T C^-1 H_p)^-1 H_p^T C^-1) r.
 /// The accepted features are stacked and the Kalman update (eq. 5.14-5.15) applied in one go.

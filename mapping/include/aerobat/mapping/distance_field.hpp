@@ -47,7 +47,7 @@ class DistanceField2D {
   /// still sees the wall the edge stands for).
   static constexpr int kPadCells = 3;
 
-  /// Compute the field of `grid` (non-empty). O(cells); ~1–2 ms for 400 × 300 cells.
+  /// Compute the field of `grid` (non-empty). O(cells) (cost: docs/benchmarks.md, modules).
   DistanceField2D(const OccupancyGrid2D& grid, UnknownPolicy policy);
 
   DistanceField2D(const DistanceField2D&) = delete;

@@ -13,7 +13,7 @@
 /// extra cloud) and down-sample the projected slice: the voxel centroid of a 0.3 m column is
 /// the count-weighted mean of the per-layer centroids the thesis' order would project onto the
 /// same column, so the measurement is the same up to duplicate points, and the voxel grid sees
-/// ~10 % of the points.
+/// only the slice's points (docs/benchmarks.md, costs quoted in code comments).
 ///
 /// Rows: only image rows that can see a point of the slice at depth ≥ min_depth_m are matched
 /// (a band around the horizon row for a level camera; computed from R_CtoW in general), and

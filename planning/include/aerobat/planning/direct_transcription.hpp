@@ -20,7 +20,7 @@
 ///   only cut short by its iteration cap continues unchanged.
 /// - Bounds as residuals, not parameter bounds: LM projects a step that crosses a parameter
 ///   bound without its model knowing, which stalled convergence whenever a bound was active
-///   (measured: linear convergence at ~0.3 per iteration). Parameter bounds remain, widened
+///   (docs/benchmarks.md, solver tuning). Parameter bounds remain, widened
 ///   (by a quarter of each range, at least 0.1), as a backstop that keeps iterates physical;
 ///   h keeps its exact bounds [h_min, h_max]. Components of x_0 with a zero-width initial box
 ///   (the default) are held fixed at x_i (ceres::SubsetManifold).

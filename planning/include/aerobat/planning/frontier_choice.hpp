@@ -6,8 +6,8 @@
 /// (Algorithm 3). With unknown space free, every exit from the known pocket is an equally
 /// plausible way to the goal for the RRT, and which one it crosses is a lottery from cycle to
 /// cycle. In a hallway with a dead end past a corner the vehicle then flips between "straight
-/// on" and "turn" every 200 ms and commits when it is too late to turn (measured: the lidar
-/// hallway failures all hit the dead-end wall at x = 39.7 m after 3–5 flips).
+/// on" and "turn" every planning cycle and commits when it is too late to turn (traced in
+/// docs/mapping.md, frontier choice by cost).
 ///
 /// This chooser scores every frontier group the vehicle can reach through known free space:
 ///   cost(G) = min over the group's reachable cells c of  D(c) + H(c),
@@ -16,9 +16,10 @@
 /// obstacle (unknown counts as free) — the frontier-exploration cost to a goal, with the walls
 /// already seen in the way: a side branch whose straight line to the goal crosses the corridor
 /// wall just flown along costs the way around that wall (where H has no way, e.g. a goal
-/// outside the grid, the straight line is used). Two Dijkstra passes per cycle
-/// (~10–20 ms on a 520 × 380 grid). Groups whose mean is not ahead of the vehicle along
-/// its heading are skipped (a fixed-wing does not turn back into the fan edges behind it).
+/// outside the grid, the straight line is used). Two Dijkstra passes per cycle, the largest
+/// part of a planning cycle (docs/benchmarks.md, frontier chooser). Groups whose mean is not
+/// ahead of the vehicle along its heading are skipped (a fixed-wing does not turn back into
+/// the fan edges behind it).
 /// Hysteresis: the group that holds the previous cycle's target (a cell within
 /// `hysteresis_radius_m`) has `switch_margin_m` taken off its cost, so a choice is kept until
 /// another one is clearly better. The planner then grows its RRT to the chosen cell, and the

@@ -35,13 +35,13 @@ struct FrontierHorizonOptions {
   /// Speed at a frontier horizon point at most (distance from the vehicle to it) / this, s
   /// (not below the path's v_min): a short view ahead — a stereo map sees ~3 m down a corridor —
   /// means arriving slowly enough to turn within what is seen next; LIDAR's 60° fan sees the
-  /// side of a corner only once in it (docs/results.md, frontier approach time). 0 = off.
+  /// side of a corner only once in it (docs/mapping.md, frontier_approach_time_s). 0 = off.
   double approach_time_s = 1.2;
   /// Frontier prediction only: an intersection with less clearance than this (m) in the map
   /// the path was planned on (the predicted map) slides along its frontier group to the
   /// nearest cell that has it. The RRT is random: its crossing lands anywhere across the
-  /// frontier, and one next to a wall steers the vehicle at it (docs/results.md, frontier
-  /// prediction). 0 = off (thesis §6.4.3: the intersection itself).
+  /// frontier, and one next to a wall steers the vehicle at it (docs/mapping.md,
+  /// frontier_intersection_clearance_m). 0 = off (thesis §6.4.3: the intersection itself).
   double intersection_clearance_m = 1.0;
 
   /// Read planner.frontier_max_horizon_s, frontier_approach_time_s and

@@ -23,8 +23,8 @@ namespace aerobat::planning {
 [[nodiscard]] mapping::OccupancyGrid2D withVehicleFootprint(const mapping::OccupancyGrid2D& grid,
                                                             const Eigen::Vector2d& p_vehicle_W, double footprint_m);
 
-/// Distance field of withVehicleFootprint(grid, ...) with unknown cells as obstacles.
-/// ~2 ms for 500 × 400 cells (one cv::distanceTransform pair).
+/// Distance field of withVehicleFootprint(grid, ...) with unknown cells as obstacles: one
+/// cv::distanceTransform pair, O(cells) (cost: docs/benchmarks.md).
 [[nodiscard]] mapping::DistanceField2D knownSpaceField(const mapping::OccupancyGrid2D& grid,
                                                        const Eigen::Vector2d& p_vehicle_W, double footprint_m);
 

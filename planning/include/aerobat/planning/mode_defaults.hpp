@@ -3,7 +3,8 @@
 /// The planner defaults that depend on the mission's modes (map, sensor, horizon method): the
 /// one place they are set, applied at load before the mission's own keys win, and printed with
 /// the options (STYLE.md rule 4). Every other planner default is a struct default in its
-/// options header. Why each value is what it is: docs/results.md (observed maps).
+/// options header. Why each value is what it is: docs/mapping.md (what the frontier methods
+/// add to the thesis' Algorithm 3).
 
 #include "aerobat/core/config.hpp"
 #include "aerobat/core/modes.hpp"

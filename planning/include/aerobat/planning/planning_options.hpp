@@ -16,7 +16,7 @@ struct RrtOptions {
   double goal_bias = 0.1;        ///< probability of sampling the goal (thesis §4.1: 10 %)
   double radius_m = 0.55;        ///< required clearance of every state and edge (FR23 constraint radius)
   double time_cap_ms = 20.0;     ///< wall-clock cap on one solve; 0 = none; applies only with a clock (lockstep passes none)
-  int max_iterations = 10000;    ///< iteration cap: the deterministic termination condition (~10 ms)
+  int max_iterations = 10000;    ///< iteration cap: the deterministic termination condition (docs/benchmarks.md)
   double z_min_m = 0.8;          ///< flight band (plausible for a 3 m high hallway)
   double z_max_m = 2.2;
   // Not in the YAML (code defaults, documented for tests and benchmarks):

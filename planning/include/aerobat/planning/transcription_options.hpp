@@ -3,7 +3,8 @@
 /// Options of the Hermite–Simpson direct transcription (thesis §4.3, eq. 4.1–4.2; §5.2.2):
 /// grid, boxes, tolerances and the solver's iteration caps. Defaults are the thesis' / FR23's
 /// figures where they give one (N = 10, h ∈ [0.001, 0.2] s, δ_f of §5.2.2); the rest are
-/// marked "plausible" or "measured" below.
+/// marked "plausible" or "measured" below (the measurements: docs/benchmarks.md, solver
+/// tuning).
 
 #include <cstdint>
 #include <string>
@@ -36,9 +37,8 @@ inline StateBox thesisFinalBox() {
 
 /// δ_f when x_f is the mission goal: the thesis box with any yaw. The goal is a position (a
 /// tolerance sphere), not a pose; with the yaw held to ±0.1 rad about the path's heading, the
-/// last plans 2–3 m before the goal were infeasible whenever the vehicle came in off the line
-/// (hallway stereo frontier_prediction seeds 42, 44: it then missed the goal by ~1 m and hit
-/// the end wall).
+/// last plans before the goal turn infeasible whenever the vehicle comes in off the line, and
+/// it misses the goal into the end wall (docs/mapping.md, goal_final_box).
 inline StateBox goalFinalBox() {
   StateBox b = thesisFinalBox();
   b[5] = 3.1416;
@@ -56,14 +56,14 @@ struct TranscriptionOptions {
   /// the gap between the predicted start and the state the vehicle really reaches.
   StateBox initial_box = StateBox::Zero();
   /// r of d(p) ≥ r: FR23's constraint radius (= the RRT radius). 0 = the airframe's collision
-  /// radius (0.31 m for the Edge 540), which left 4 mm of margin in closed-loop L-corridor
-  /// flights; 0.55 m kept ≥ 0.55 m with no more infeasible cycles.
+  /// radius, which leaves almost no margin in closed-loop flights (docs/benchmarks.md, solver
+  /// tuning: obstacle radius).
   double obstacle_radius_m = 0.55;
   double floor_m = 0.0;              ///< z ≥ floor + r
   double ceiling_m = 3.0;            ///< z ≤ ceiling − r (the shipped worlds' wall_height)
   double defect_tolerance = 1e-3;    ///< max |defect_i| / defect_scale_i for feasible
   double obstacle_tolerance_m = 0.01;  ///< max obstacle / floor / ceiling violation for feasible
-  int max_iterations = 15;  ///< Ceres (LM) iterations per augmented-Lagrangian round (measured)
+  int max_iterations = 15;  ///< Ceres (LM) iterations per augmented-Lagrangian round (docs/benchmarks.md)
   int al_rounds = 4;        ///< augmented-Lagrangian rounds
   double max_solve_ms = 0.0;  ///< wall-clock cap on one solve; 0 = none; applies only with a clock (lockstep passes none)
   bool warm_start = true;     ///< seed from the previous solution shifted in time
@@ -75,9 +75,8 @@ struct TranscriptionOptions {
   double pitch_margin_rad = 0.1;   ///< |pitch| ≤ π/2 − margin (Euler singularity)
   double omega_max_rad_s = 10.0;   ///< |ω_B,i| bound (plausible for a 0.12 kg aerobat)
   double vx_min_factor = 0.5;      ///< v_B,x ≥ factor × airframe speed_min (post-stall margin)
-  /// Rounding ε of the inequality residuals (scaled units); 0 = exact hinge. Measured on 120
-  /// closed-loop L-corridor cycles: ε ∈ {0.003, 0.01, 0.03} gave no fewer iterations and more
-  /// infeasible cycles than 0.
+  /// Rounding ε of the inequality residuals (scaled units); 0 = exact hinge, which did no worse
+  /// than any rounding tried (docs/benchmarks.md, solver tuning: inequality rounding).
   double hinge_smoothing = 0.0;
   double mu_initial = 1.0;         ///< augmented-Lagrangian penalty
   double mu_growth = 10.0;         ///< μ ← growth μ when the violation fell by less than 4×

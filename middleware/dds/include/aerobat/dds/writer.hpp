@@ -3,9 +3,9 @@
 /// Typed DDS data writer of one topic (its own topic entity, deleted with it).
 ///
 /// Threads: construct/destroy on one thread; write() and the status getters from one thread
-/// at a time (in the stack: the telemetry task's). write() may block briefly inside Cyclone
-/// (8–30 µs typical, longer when a reliable reader lags), which is why only the non-real-time
-/// telemetry task writes (DESIGN.md §6).
+/// at a time (in the stack: the telemetry task's). write() may block inside Cyclone, longer
+/// when a reliable reader lags, which is why only the non-real-time telemetry task writes
+/// (DESIGN.md §6; figures in docs/benchmarks.md).
 
 #include <cstdint>
 #include <string>
