@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev liboctomap-dev libdynamicedt3d-dev libpcl-dev libopencv-dev
   libompl-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libboost-dev libreaderwriterqueue-dev rt-tests
+  libboost-dev libreaderwriterqueue-dev rt-tests nlohmann-json3-dev
   clang-format
 )
 

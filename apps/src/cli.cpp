@@ -305,8 +305,14 @@ usage:
   aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json] [--trace FILE]
   aerobat render WORLD.yaml --pose x,y,z,yaw --out DIR [--set camera.key=value]...
   aerobat trim AIRFRAME.yaml --speed V
+  aerobat summarize DIR
 
 `run` without a mission flies config/missions/default.yaml in real time.
+`run --out DIR` writes trajectory.csv, plans.csv and events.jsonl while it flies (run.json at
+the start; summary.json, timing.csv, map.bt, report.svg at the end). A run stopped by SIGINT,
+SIGTERM, SIGHUP or SIGQUIT writes its outputs and exits 128 + the signal (130, 143, 129, 131).
+`summarize DIR` rebuilds DIR/summary.json from a run that died before writing it (outcome
+`incomplete` unless its events say how it ended).
 `run --print-wiring` prints the mission's tasks and channels (who produces and who consumes
 each) and exits without flying; `=mermaid` prints the same graph as a Mermaid flowchart.
 )";

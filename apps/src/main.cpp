@@ -9,6 +9,7 @@
 #include "aerobat/apps/cli.hpp"
 #include "aerobat/apps/monitor_command.hpp"
 #include "aerobat/apps/run_command.hpp"
+#include "aerobat/apps/summarize_command.hpp"
 #include "aerobat/apps/tool_commands.hpp"
 #include "aerobat/core/config.hpp"
 
@@ -26,6 +27,16 @@ int main(int argc, char** argv) {
     if (command == "render") return renderCommand(parseRenderArgs(args));
     if (command == "trim") return trimCommand(parseTrimArgs(args));
     if (command == "monitor") return monitorCommand(parseMonitorArgs(args));
+    if (command == "summarize") {
+      if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
+        std::fputs(usageText(), stdout);
+        return 0;
+      }
+      if (args.size() != 1 || args[0].empty() || args[0][0] == '-') {
+        throw aerobat::core::ConfigError("summarize: expected one run folder, DIR (usage: aerobat summarize DIR)");
+      }
+      return summarizeCommand(args[0]);
+    }
     if (command == "campaign") {
       // Runs are child processes of this very executable.
       return campaignCommand(parseCampaignArgs(args), std::filesystem::read_symlink("/proc/self/exe"));

@@ -1,11 +1,16 @@
 #include "aerobat/apps/run_command.hpp"
 
+#include <array>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
+#include "aerobat/apps/flight_recorder.hpp"
+#include "aerobat/apps/run_header.hpp"
 #include "aerobat/apps/stack.hpp"
+#include "aerobat/apps/text_files_sink.hpp"
 #include "aerobat/middleware/make_executor.hpp"
 
 #include <opencv2/core/utility.hpp>
@@ -14,38 +19,53 @@ namespace aerobat::apps {
 namespace {
 
 std::atomic<middleware::Executor*> g_executor{nullptr};
-std::atomic<bool> g_interrupted{false};
+std::atomic<int> g_signal{0};  ///< the first signal that stopped the run; 0: none
 static_assert(std::atomic<middleware::Executor*>::is_always_lock_free);
+static_assert(std::atomic<int>::is_always_lock_free);
 
-extern "C" void onSignal(int) {
-  g_interrupted.store(true);
+extern "C" void onSignal(int sig) {
+  int none = 0;
+  (void)g_signal.compare_exchange_strong(none, sig);
   if (auto* e = g_executor.load()) e->requestStop();
 }
 
-/// SIGINT/SIGTERM ask the executor to stop for as long as this object lives.
+/// The signals that stop a run (and write its outputs): Ctrl-C, kill, a closed terminal,
+/// Ctrl-backslash.
+constexpr std::array<int, 4> kStopSignals{SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
+/// kStopSignals ask the executor to stop for as long as this object lives.
 class SignalGuard {
  public:
   explicit SignalGuard(middleware::Executor& e) {
-    g_interrupted.store(false);
+    g_signal.store(0);
     g_executor.store(&e);
     struct sigaction sa {};
     sa.sa_handler = onSignal;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
+    for (std::size_t i = 0; i < kStopSignals.size(); ++i) sigaction(kStopSignals[i], &sa, &old_[i]);
   }
   ~SignalGuard() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
+    for (std::size_t i = 0; i < kStopSignals.size(); ++i) sigaction(kStopSignals[i], &old_[i], nullptr);
     g_executor.store(nullptr);
   }
   SignalGuard(const SignalGuard&) = delete;
   SignalGuard& operator=(const SignalGuard&) = delete;
 
  private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
+  std::array<struct sigaction, kStopSignals.size()> old_{};
 };
+
+/// The `aborted` event of a run stopped by `sig` at run time `t_ns`.
+core::Event abortedEvent(int sig, core::TimeNs t_ns) {
+  core::Event e;
+  e.t_ns = t_ns;
+  e.kind = core::EventKind::kAborted;
+  e.setTask("run");
+  e.value = sig;
+  const char* name = sigabbrev_np(sig);
+  e.setDetail(std::string("stopped by SIG") + (name ? name : std::to_string(sig).c_str()));
+  return e;
+}
 
 /// The DDS bridge for this run, or null with the reason in `status` (DESIGN.md §6: a stack
 /// without DDS still flies and says so once).
@@ -83,7 +103,7 @@ TimingHistogram histogramOf(const middleware::LatencyHistogram& h) {
 
 }  // namespace
 
-RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog* log_out) {
+RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog* log_out, FlightRecorder* recorder) {
   Mission lockstep_copy;
   const bool lockstep = args.clock == core::ClockKind::kLockstep;
   if (lockstep) {
@@ -107,7 +127,8 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
       buildStack(mission, StackEnv{.executor = *executor,
                                    .request_stop = [&executor] { executor->requestStop(); },
                                    .dds = std::move(dds),
-                                   .quiet = args.quiet});
+                                   .quiet = args.quiet,
+                                   .recorder = recorder});
   TelemetryTask& telemetry = *stack->telemetry;
   if (dds_failed) {
     core::Event e;
@@ -142,12 +163,18 @@ RunSummary flyMission(const Mission& mission_in, const RunArgs& args, FlightLog*
   }
 
   const SimTask& sim = *stack->sim;
+  const int sig = g_signal.load();
+  if (sig != 0) {
+    telemetry.addEvent(abortedEvent(sig, core::secondsToNs(sim.flightTimeS())));
+    telemetry.handOver();
+  }
   RunSummary s;
+  s.stop_signal = sig;
   s.mission = mission.name;
   s.seed = mission.seed;
   s.clock = args.clock;
   Outcome o = sim.outcome();
-  if (o == Outcome::kRunning) o = g_interrupted.load() ? Outcome::kAborted : Outcome::kTimeout;
+  if (o == Outcome::kRunning) o = sig != 0 ? Outcome::kAborted : Outcome::kTimeout;
   s.outcome = o;
   s.success = o == Outcome::kReached;
   s.goal_distance_m = (sim.state().segment<3>(core::sx::kPos) - mission.goal.position_W).norm();
@@ -203,14 +230,36 @@ int runCommand(const RunArgs& args) {
     std::printf("%s", mission.describe().c_str());
     std::fflush(stdout);
   }
+  // The flight recorder writes run.json now and the streamed files while the run flies.
+  std::unique_ptr<FlightRecorder> recorder;
+  if (!args.out_dir.empty()) {
+    writeRunHeader(args.out_dir, runHeaderOf(mission, args));
+    std::vector<std::unique_ptr<RecordSink>> sinks;
+    sinks.push_back(std::make_unique<TextFilesSink>(args.out_dir));
+    recorder = std::make_unique<FlightRecorder>(std::move(sinks));
+  }
   FlightLog log;
-  const RunSummary s = flyMission(mission, args, &log);
-  if (!args.out_dir.empty()) writeRunOutputs(args.out_dir, mission, log, s);
+  const RunSummary s = flyMission(mission, args, &log, recorder.get());
+  if (recorder) {
+    std::string failures;
+    try {
+      recorder->close();
+    } catch (const std::exception& e) {
+      failures = e.what();
+    }
+    try {
+      writeRunOutputs(args.out_dir, mission, log, s);
+    } catch (const std::exception& e) {
+      failures += (failures.empty() ? "" : "; ") + std::string(e.what());
+    }
+    if (!failures.empty()) throw std::runtime_error(failures);
+  }
   if (!args.quiet) {
     printSummaryTable(s);
     if (!args.out_dir.empty()) std::printf("outputs in %s\n", args.out_dir.c_str());
   }
-  return 0;
+  // Stopped by a signal: 128 + its number, as a shell reports a process the signal killed.
+  return s.stop_signal != 0 ? 128 + s.stop_signal : 0;
 }
 
 }  // namespace aerobat::apps

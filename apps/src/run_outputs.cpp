@@ -11,7 +11,6 @@
 #include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/json_writer.hpp"
 #include "aerobat/apps/report_svg.hpp"
-#include "aerobat/apps/text_escape.hpp"
 #include "aerobat/core/config.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/octree_binary.hpp"
@@ -37,48 +36,6 @@ const TruthSample* truthAt(const std::vector<TruthSample>& truth, core::TimeNs t
   return &*(it - 1);
 }
 
-void writeTrajectoryCsv(std::ostream& f, const FlightLog& log) {
-  static const char* kState[] = {"x",  "y",  "z",  "roll", "pitch", "yaw", "da", "de",
-                                 "dr", "dt", "vx", "vy",   "vz",    "wx",  "wy", "wz"};
-  f << "t";
-  for (const char* n : kState) f << ",true_" << n;
-  for (const char* n : kState) f << ",est_" << n;
-  // Standard deviations of the estimate (sqrt of the published covariance diagonal): attitude
-  // as a world-frame rotation error (rad), velocity in W (m/s), position (m); 0 when the
-  // estimator keeps no covariance (truth, imu).
-  static const char* kSigma[] = {"att_x", "att_y", "att_z", "vel_x", "vel_y", "vel_z", "pos_x", "pos_y", "pos_z"};
-  for (const char* n : kSigma) f << ",est_sd_" << n;
-  f << ",est_pos_err_m,u_a,u_e,u_r,u_t\n";
-  std::size_t ei = 0;
-  for (const auto& t : log.truth) {
-    while (ei + 1 < log.estimates.size() && log.estimates[ei + 1].header.t_sample_ns <= t.header.t_sample_ns) ++ei;
-    f << core::nsToSeconds(t.header.t_sample_ns);
-    for (int i = 0; i < core::kStateDim; ++i) f << "," << t.x[i];
-    const bool have_est = !log.estimates.empty() && log.estimates[ei].header.t_sample_ns <= t.header.t_sample_ns;
-    for (int i = 0; i < core::kStateDim; ++i) {
-      if (have_est) {
-        f << "," << log.estimates[ei].x[i];
-      } else {
-        f << ",";
-      }
-    }
-    for (int i = 0; i < 9; ++i) {
-      if (have_est) {
-        f << "," << std::sqrt(std::max(0.0, log.estimates[ei].cov_diag[i]));
-      } else {
-        f << ",";
-      }
-    }
-    if (have_est) {
-      f << "," << (log.estimates[ei].x.head<3>() - t.x.head<3>()).norm();
-    } else {
-      f << ",";
-    }
-    for (int i = 0; i < core::kInputDim; ++i) f << "," << t.u_applied[i];
-    f << "\n";
-  }
-}
-
 void writeTimingCsv(std::ostream& f, const RunSummary& s) {
   f << "task,rate_hz,deadline_ms,cycles,deadline_misses,overruns,exec_p50_us,exec_p99_us,exec_max_us,"
        "jitter_p99_us,bucket_lo_us,bucket_hi_us,count\n";
@@ -94,37 +51,6 @@ void writeTimingCsv(std::ostream& f, const RunSummary& s) {
       continue;
     }
     for (const auto& b : s.histograms[i]) f << head << "," << b.lo_us << "," << b.hi_us << "," << b.count << "\n";
-  }
-}
-
-/// plans.csv: one row per planning cycle (what it started from, where its horizon was, how
-/// the solve went), so a failed flight can be read cycle by cycle.
-void writePlansCsv(std::ostream& f, const FlightLog& log) {
-  f << "t,seq,feasible,start_x,start_y,start_z,horizon_rule,horizon_x,horizon_y,horizon_z,horizon_speed_mps,"
-       "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure,seed\n";
-  for (const auto& pr : log.plans) {
-    const std::string failure = csvField(pr->failure);
-    f << core::nsToSeconds(pr->header.t_sample_ns) << "," << pr->header.seq << "," << (pr->feasible ? 1 : 0) << ","
-      << pr->start_W.x() << "," << pr->start_W.y() << "," << pr->start_W.z() << "," << pr->horizon_rule << ","
-      << pr->horizon_W.x() << "," << pr->horizon_W.y() << "," << pr->horizon_W.z() << "," << pr->horizon_speed_mps
-      << "," << (pr->rrt_reused ? 1 : 0) << "," << pr->rrt_ms << "," << pr->solve_ms << "," << pr->cycle_ms << ","
-      << pr->iterations << "," << pr->max_defect << "," << pr->max_obstacle_violation_m << "," << failure << "," << pr->seed << "\n";
-  }
-}
-
-void writeEventsJsonl(std::ostream& f, const FlightLog& log) {
-  for (const auto& e : log.events) {
-    JsonWriter w;
-    w.beginObject()
-        .field("t_s", core::nsToSeconds(e.t_ns))
-        .field("kind", std::string(core::eventKindName(e.kind)))
-        .field("task", std::string(e.taskName()))
-        .field("cycle", static_cast<unsigned long long>(e.cycle));
-    if (e.kind == core::EventKind::kDeadlineMiss || e.kind == core::EventKind::kOverrun) {
-      w.field("exec_ms", core::nsToMs(e.exec_ns)).field("deadline_ms", core::nsToMs(e.deadline_ns));
-    }
-    w.field("value", e.value).field("detail", std::string(e.detailText())).endObject();
-    f << w.str() << "\n";
   }
 }
 
@@ -373,10 +299,7 @@ void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, c
     }
   };
   write("summary.json", [&](std::ostream& f) { f << summaryJson(summary); });
-  write("trajectory.csv", [&](std::ostream& f) { writeTrajectoryCsv(f, log); });
   write("timing.csv", [&](std::ostream& f) { writeTimingCsv(f, summary); });
-  write("events.jsonl", [&](std::ostream& f) { writeEventsJsonl(f, log); });
-  write("plans.csv", [&](std::ostream& f) { writePlansCsv(f, log); });
   write("map.bt", [&](std::ostream& f) {
     f.precision(6);  // the stream default, which OctoMap's own writer uses for the resolution
     writeMapBt(f, mission, log);

@@ -203,7 +203,7 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
           .control_events = w.reader(ch.control_events, "telemetry"),
           .monitor_events = w.reader(s->monitor->events(), {"monitor_events", "Event"}, "monitor", "telemetry"),
       },
-      env.executor, std::move(env.dds));
+      env.executor, std::move(env.dds), env.recorder);
   return s;
 }
 

@@ -3,7 +3,8 @@
 namespace aerobat::apps {
 
 TelemetryTask::TelemetryTask(const middleware::TaskConfig& config, const Options& options, Ports ports,
-                             const middleware::Executor& executor, std::unique_ptr<DdsBridge> dds)
+                             const middleware::Executor& executor, std::unique_ptr<DdsBridge> dds,
+                             FlightRecorder* recorder)
     : middleware::Task(config),
       o_(options),
       ports_(std::move(ports)),
@@ -11,7 +12,8 @@ TelemetryTask::TelemetryTask(const middleware::TaskConfig& config, const Options
       next_print_(std::chrono::steady_clock::now() + std::chrono::seconds(1)),
       dds_(std::move(dds)),
       stats_period_ns_(core::periodFromRateHz(options.task_stats_hz)),
-      map_period_ns_(core::periodFromRateHz(options.map_hz)) {
+      map_period_ns_(core::periodFromRateHz(options.map_hz)),
+      recorder_(recorder) {
   log_.truth.reserve(options.reserve_samples);
   log_.estimates.reserve(options.reserve_samples);
   log_.commands.reserve(options.reserve_samples);
@@ -39,6 +41,18 @@ void TelemetryTask::drainAll() {
   drainInto(ports_.monitor_events, log_.events);
   MapPtr map;
   if (ports_.map.tryRead(map) && map) log_.map = std::move(map);
+}
+
+void TelemetryTask::handOver() {
+  if (!recorder_) return;
+  const Marks now = marks();
+  batch_.truth.assign(log_.truth.begin() + static_cast<std::ptrdiff_t>(recorded_.truth), log_.truth.end());
+  batch_.estimates.assign(log_.estimates.begin() + static_cast<std::ptrdiff_t>(recorded_.estimates),
+                          log_.estimates.end());
+  batch_.plans.assign(log_.plans.begin() + static_cast<std::ptrdiff_t>(recorded_.plans), log_.plans.end());
+  batch_.events.assign(log_.events.begin() + static_cast<std::ptrdiff_t>(recorded_.events), log_.events.end());
+  recorder_->submit(batch_);
+  recorded_ = now;
 }
 
 void TelemetryTask::printProgress() {
@@ -92,6 +106,7 @@ void TelemetryTask::step(core::TimeNs t_release_ns) {
   const Marks before = marks();
   drainAll();
   publish(before, t_release_ns, false);
+  handOver();
   printProgress();
 }
 
@@ -99,6 +114,7 @@ void TelemetryTask::finish() {
   const Marks before = marks();
   drainAll();  // everything the other tasks committed before they stopped
   publish(before, last_release_ns_, true);
+  handOver();
   log_.dropped_logs = ports_.truth_log.rejectedPushes() + ports_.estimate_log.rejectedPushes() +
                       ports_.command_log.rejectedPushes() + ports_.plan_log.rejectedPushes();
 }

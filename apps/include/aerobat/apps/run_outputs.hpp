@@ -1,7 +1,7 @@
 #pragma once
 /// \file run_outputs.hpp
-/// The files `aerobat run --out DIR` leaves (DESIGN.md §5): summary.json, trajectory.csv,
-/// timing.csv, events.jsonl, map.bt, report.svg — and the summary figures they share.
+/// The files `aerobat run --out DIR` writes at the end of a run (DESIGN.md §5): summary.json,
+/// timing.csv, map.bt, report.svg — and the summary figures they share.
 
 #include <filesystem>
 #include <string>
@@ -44,6 +44,7 @@ struct RunSummary {
   bool dds_active = false;
   std::uint64_t dropped_logs = 0;
   Eigen::Vector3d collision_p_W = Eigen::Vector3d::Zero();
+  int stop_signal = 0;  ///< the signal that stopped the run (SIGINT, ...); 0: none
 };
 
 /// Percentile q in [0, 1] of `v` (linear interpolation; 0 for an empty vector).
@@ -58,9 +59,11 @@ void summariseLog(const FlightLog& log, RunSummary& s);
 /// a directory this process can create files in. Throws core::ConfigError naming `--out DIR`.
 void prepareOutputDir(const std::filesystem::path& dir);
 
-/// Write every output file into `dir` (created), each whole or not at all (AtomicFile): a
-/// file that cannot be written is left out and the others are still written. Throws
-/// std::runtime_error naming every file that could not be written.
+/// Write the end-of-run files into `dir` (created): summary.json, timing.csv, map.bt and
+/// report.svg, each whole or not at all (AtomicFile): a file that cannot be written is left
+/// out and the others are still written. Throws std::runtime_error naming every file that
+/// could not be written. The streamed files (trajectory.csv, plans.csv, events.jsonl) are the
+/// flight recorder's (flight_recorder.hpp).
 void writeRunOutputs(const std::filesystem::path& dir, const Mission& mission, const FlightLog& log,
                      const RunSummary& summary);
 

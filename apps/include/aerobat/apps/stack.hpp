@@ -32,6 +32,7 @@ struct StackEnv {
   std::function<void()> request_stop;    ///< the sim ends the run with it
   std::unique_ptr<DdsBridge> dds;        ///< may be null (DDS off)
   bool quiet = false;                    ///< no progress line
+  FlightRecorder* recorder = nullptr;    ///< telemetry hands it the logs; null: no outputs
 };
 
 /// Every channel and task of a run, owned in one place.

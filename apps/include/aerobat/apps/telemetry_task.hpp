@@ -7,8 +7,9 @@
 /// bursts of one telemetry period), every event as it arrives (deadline misses and
 /// overruns from the DeadlineMonitor, infeasible plans, collision, goal, ...), task
 /// statistics at dds.task_stats_hz and the map with its frontiers whenever a new snapshot
-/// arrives and at least at dds.map_hz. It is the only task that does I/O or calls DDS.
-/// Everything it collected is read by the run command after run() returns.
+/// arrives and at least at dds.map_hz. It is the only task that does I/O or calls DDS. Each
+/// cycle it hands what it drained to the flight recorder (when the run has one), whose own
+/// thread writes it. Everything it collected is read by the run command after run() returns.
 
 #include <chrono>
 #include <cstdio>
@@ -16,6 +17,7 @@
 
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/dds_bridge.hpp"
+#include "aerobat/apps/flight_recorder.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
 #include "aerobat/middleware/deadline_monitor.hpp"
 #include "aerobat/middleware/executor.hpp"
@@ -55,16 +57,21 @@ class TelemetryTask final : public middleware::Task {
     middleware::QueueReader<core::Event, middleware::DeadlineMonitor::kEventCapacity> monitor_events;
   };
   /// `executor` gives the task statistics; `dds` (may be null: DDS off) is owned by the task
-  /// and used only from its step()/finish().
+  /// and used only from its step()/finish(); `recorder` (may be null: no outputs) outlives
+  /// the task.
   TelemetryTask(const middleware::TaskConfig& config, const Options& options, Ports ports,
-                const middleware::Executor& executor, std::unique_ptr<DdsBridge> dds = nullptr);
+                const middleware::Executor& executor, std::unique_ptr<DdsBridge> dds = nullptr,
+                FlightRecorder* recorder = nullptr);
   void step(core::TimeNs t_release_ns) override;
   void finish() override;
 
   /// After run() only.
   [[nodiscard]] FlightLog& log() noexcept { return log_; }
-  /// Main thread, before run(): an event raised while wiring the run (e.g. DDS unavailable).
+  /// Main thread, before or after run(): an event raised outside the flight (e.g. DDS
+  /// unavailable, the run aborted); after run(), follow with handOver().
   void addEvent(const core::Event& e) { log_.events.push_back(e); }
+  /// Give the recorder every record it has not had yet (step() and finish() do).
+  void handOver();
   /// True when the topics are being published.
   [[nodiscard]] bool ddsActive() const noexcept { return dds_ != nullptr; }
 
@@ -89,6 +96,9 @@ class TelemetryTask final : public middleware::Task {
   std::unique_ptr<DdsBridge> dds_;
   core::TimeNs stats_period_ns_, map_period_ns_;
   core::TimeNs next_stats_ns_ = 0, next_map_ns_ = 0, last_release_ns_ = 0;
+  FlightRecorder* recorder_;
+  Marks recorded_;      ///< what the recorder has had
+  RecordBatch batch_;   ///< reused for each hand-over
   MapPtr published_map_;  ///< the snapshot last published (kept alive so the comparison is sound)
 };
 

@@ -27,6 +27,7 @@ enum class EventKind : std::uint8_t {
   kDdsUnavailable,   ///< DDS failed to start; the flight goes on without it
   kQueueFull,        ///< a stream queue rejected items
   kInfo,             ///< anything else worth a line
+  kAborted,          ///< a signal stopped the run (value: the signal number)
 };
 
 /// Stable lower-case name for files and topics.
@@ -43,6 +44,7 @@ constexpr std::string_view eventKindName(EventKind k) noexcept {
     case EventKind::kDdsUnavailable: return "dds_unavailable";
     case EventKind::kQueueFull: return "queue_full";
     case EventKind::kInfo: return "info";
+    case EventKind::kAborted: return "aborted";
   }
   return "unknown";
 }

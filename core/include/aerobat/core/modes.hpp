@@ -21,7 +21,8 @@ enum class EstimatorKind : std::uint8_t { kTruth, kImu, kUkf };
 /// `--clock`: the executor that runs the tasks (DESIGN.md §4).
 enum class ClockKind : std::uint8_t { kRealtime, kLockstep };
 /// How a flight ended (summary.json `outcome`, DESIGN.md §5); kRunning while it flies.
-enum class Outcome : std::uint8_t { kRunning, kReached, kCollided, kTimeout, kAborted };
+/// kIncomplete: the run died before it ended (rebuilt by `aerobat summarize` from its recording).
+enum class Outcome : std::uint8_t { kRunning, kReached, kCollided, kTimeout, kAborted, kIncomplete };
 
 inline constexpr std::array<EnumName<SensorKind>, 2> kSensorKindNames{{
     {SensorKind::kLidar, "lidar"}, {SensorKind::kStereo, "stereo"}}};
@@ -31,11 +32,12 @@ inline constexpr std::array<EnumName<EstimatorKind>, 3> kEstimatorKindNames{{
     {EstimatorKind::kTruth, "truth"}, {EstimatorKind::kImu, "imu"}, {EstimatorKind::kUkf, "ukf"}}};
 inline constexpr std::array<EnumName<ClockKind>, 2> kClockKindNames{{
     {ClockKind::kRealtime, "realtime"}, {ClockKind::kLockstep, "lockstep"}}};
-inline constexpr std::array<EnumName<Outcome>, 5> kOutcomeNames{{{Outcome::kRunning, "running"},
+inline constexpr std::array<EnumName<Outcome>, 6> kOutcomeNames{{{Outcome::kRunning, "running"},
                                                                   {Outcome::kReached, "reached"},
                                                                   {Outcome::kCollided, "collided"},
                                                                   {Outcome::kTimeout, "timeout"},
-                                                                  {Outcome::kAborted, "aborted"}}};
+                                                                  {Outcome::kAborted, "aborted"},
+                                                                  {Outcome::kIncomplete, "incomplete"}}};
 
 [[nodiscard]] constexpr std::string_view name(SensorKind v) noexcept { return enumName(kSensorKindNames, v); }
 [[nodiscard]] constexpr std::string_view name(MapMode v) noexcept { return enumName(kMapModeNames, v); }
