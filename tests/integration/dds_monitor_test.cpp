@@ -21,9 +21,8 @@
 
 #include <gtest/gtest.h>
 
+#include "child_process.hpp"
 #include "integration_support.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -32,65 +31,14 @@ using aerobat::apps::test::hallway;
 using aerobat::apps::test::readFile;
 
 namespace fs = std::filesystem;
+using aerobat::apps::test::Child;
+using aerobat::apps::test::spawn;
+using aerobat::apps::test::waitExit;
+using aerobat::apps::test::waitForText;
 using Clock = std::chrono::steady_clock;
 
 /// A unique-enough DDS domain for this test process (1..230; `salt` separates tests).
 int testDomain(int salt) { return 1 + static_cast<int>((getpid() * 7 + salt) % 230); }
-
-/// A child process with stdout and stderr in files.
-struct Child {
-  pid_t pid = -1;
-  fs::path out, err;
-  bool reaped = false;
-  int status = 0;
-  /// True once the child exited (reaped here).
-  bool poll() {
-    if (!reaped && pid > 0 && waitpid(pid, &status, WNOHANG) == pid) reaped = true;
-    return reaped;
-  }
-};
-
-Child spawn(const std::vector<std::string>& args, const fs::path& dir, const std::string& name) {
-  Child c;
-  c.out = dir / (name + ".out");
-  c.err = dir / (name + ".err");
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, c.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, c.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all = {AEROBAT_EXE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  if (posix_spawn(&c.pid, AEROBAT_EXE, &fa, nullptr, argv.data(), environ) != 0) c.pid = -1;
-  posix_spawn_file_actions_destroy(&fa);
-  return c;
-}
-
-/// Exit code, or -1 (and the child killed) when it has not exited within `limit`.
-int waitExit(Child& c, std::chrono::seconds limit) {
-  const auto until = Clock::now() + limit;
-  while (Clock::now() < until) {
-    if (c.poll()) return WIFEXITED(c.status) ? WEXITSTATUS(c.status) : -2;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  kill(c.pid, SIGKILL);
-  waitpid(c.pid, &c.status, 0);
-  c.reaped = true;
-  return -1;
-}
-
-/// Wait until the child's stdout contains `text` (true), or it exited or `limit` passed (false).
-bool waitForText(Child& c, const std::string& text, std::chrono::seconds limit) {
-  const auto until = Clock::now() + limit;
-  while (Clock::now() < until) {
-    if (readFile(c.out).find(text) != std::string::npos) return true;
-    if (c.poll()) return readFile(c.out).find(text) != std::string::npos;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return false;
-}
 
 /// The number after `"key":` following the first `"scope":` in `json` (NaN when absent).
 double numberIn(const std::string& json, const std::string& scope, const std::string& key) {
@@ -259,14 +207,12 @@ TEST(RunSignals, SigintStopsARealtimeRunCleanlyWithEveryOutput) {
   // The first progress line: the tasks run and the handler is installed.
   ASSERT_TRUE(waitForText(run, "t=", std::chrono::seconds(120))) << readFile(run.out) << readFile(run.err);
   kill(run.pid, SIGINT);
-  ASSERT_EQ(waitExit(run, std::chrono::seconds(120)), 0) << readFile(run.err);
+  ASSERT_EQ(waitExit(run, std::chrono::seconds(120)), 128 + SIGINT) << readFile(run.err);
   for (const char* f : {"summary.json", "trajectory.csv", "timing.csv", "events.jsonl", "map.bt", "report.svg"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
-    // events.jsonl may be empty: nothing need have happened in the first second.
-    if (std::string(f) != "events.jsonl") {
-      EXPECT_GT(fs::file_size(out / f), 0u) << f;
-    }
+    EXPECT_GT(fs::file_size(out / f), 0u) << f;
   }
+  EXPECT_NE(lastLine(readFile(out / "events.jsonl")).find("\"kind\":\"aborted\""), std::string::npos);
   const std::string summary = readFile(out / "summary.json");
   EXPECT_NE(summary.find("\"outcome\":\"aborted\""), std::string::npos) << summary;
   EXPECT_LT(numberIn(summary, "flight_time_s", "flight_time_s"), 60.0);
