@@ -36,11 +36,9 @@ FlightRecorder::~FlightRecorder() {
 
 void FlightRecorder::submit(RecordBatch& batch) {
   if (batch.empty()) return;
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    pending_.append(batch);
-  }
-  wake_.notify_one();
+  const std::lock_guard<std::mutex> lock(mutex_);
+  pending_.append(batch);
+  // No wake-up: the writer looks every period, so the producer never hands its core over.
 }
 
 void FlightRecorder::loop() {

@@ -3,9 +3,10 @@
 /// The flight recorder (DESIGN.md §5): what a run logs, written while it flies. The telemetry
 /// task hands it a batch of new records each cycle (submit(): a move under a mutex — telemetry
 /// is not a real-time task); the recorder's own thread, a normal thread outside the
-/// executor, hands each batch to every sink, which formats it and appends whole rows. A batch
-/// is written within `period` of wall time of its submission, so after a SIGKILL the files
-/// hold everything but the last fraction of a second, each ending on a whole row.
+/// executor, looks every `period` of wall time and hands what it finds to every sink, which
+/// formats it and appends whole rows. A batch is written within `period` of its submission,
+/// so after a SIGKILL the files hold everything but the last fraction of a second, each
+/// ending on a whole row.
 ///
 /// One writer, several sinks: RecordSinks are the file formats (TextFilesSink: the CSV and
 /// JSONL files; an MCAP sink would be another) and see every batch in submission order.
