@@ -10,7 +10,11 @@
 namespace aerobat::apps {
 
 AppendFile::AppendFile(std::filesystem::path path) : path_(std::move(path)) {
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  constexpr int kFlags = O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC;
+  fd_ = ::open(path_.c_str(), kFlags, 0644);
+  if (fd_ < 0 && errno == ELOOP && ::unlink(path_.c_str()) == 0) {
+    fd_ = ::open(path_.c_str(), kFlags, 0644);  // a planted link is removed, never followed
+  }
   if (fd_ < 0) throw std::runtime_error("cannot create " + path_.string() + ": " + std::strerror(errno));
 }
 

@@ -110,13 +110,17 @@ std::string row(const aerobat::apps::TruthSample& t, const aerobat::apps::Estima
   return s.str();
 }
 
-TEST(AppendFile, RefusesASymbolicLinkPlantedAtItsName) {
+TEST(AppendFile, ReplacesASymbolicLinkPlantedAtItsNameNeverWritingThroughIt) {
   const fs::path dir = freshDir("append_link");
   const fs::path target = dir / "target.txt";
   std::ofstream(target) << "kept\n";
   fs::create_symlink(target, dir / "trajectory.csv");
-  EXPECT_THROW(aerobat::apps::AppendFile(dir / "trajectory.csv"), std::runtime_error);
+  aerobat::apps::AppendFile f(dir / "trajectory.csv");
+  f.append("row\n");
+  f.close();
   EXPECT_EQ(readFile(target), "kept\n");
+  EXPECT_FALSE(fs::is_symlink(dir / "trajectory.csv"));
+  EXPECT_EQ(readFile(dir / "trajectory.csv"), "row\n");
 }
 
 TEST(TextFilesSink, WritesATrajectoryRowOnceItsEstimateIsFinal) {

@@ -45,7 +45,7 @@ std::vector<std::string> shortFlight(const std::filesystem::path& out) {
 }
 
 const char* const kOutputFiles[] = {"summary.json", "trajectory.csv", "timing.csv", "events.jsonl",
-                                    "plans.csv",    "map.bt",         "report.svg"};
+                                    "plans.csv",    "map.bt",         "report.svg", "run.json"};
 
 
 TEST(RunCommand, LockstepFlightWritesEveryOutput) {
@@ -196,7 +196,7 @@ TEST(RunCommand, SymlinksPlantedInOutAreReplacedNeverWrittenThrough) {
   }
 }
 
-TEST(RunCommand, AWriteThatFailsLeavesNoPartialFile) {
+TEST(RunCommand, AWriteThatFailsLeavesNoPartialRow) {
   const auto out = freshDir("failed_write");
   // 64 KiB per file: summary.json fits, two seconds of trajectory.csv do not.
   std::vector<std::string> args = shortFlight(out);
@@ -204,7 +204,20 @@ TEST(RunCommand, AWriteThatFailsLeavesNoPartialFile) {
   const ExecResult r = runExeArgv(args, ExecOptions{64 * 1024});
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("trajectory.csv"), std::string::npos) << r.out;
-  EXPECT_FALSE(std::filesystem::exists(out / "trajectory.csv")) << "a partial trajectory.csv was left";
+  // The streamed file keeps the whole rows written before the failure, and only those.
+  const std::string trajectory = readFile(out / "trajectory.csv");
+  ASSERT_FALSE(trajectory.empty());
+  EXPECT_EQ(trajectory.back(), '\n') << "trajectory.csv ends in a partial row";
+  const auto fields = [](const std::string& line) { return std::count(line.begin(), line.end(), ','); };
+  std::istringstream lines(trajectory);
+  std::string header, line;
+  std::getline(lines, header);
+  std::size_t rows = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(fields(line), fields(header)) << "row " << rows;
+    ++rows;
+  }
+  EXPECT_GT(rows, 0u);
   EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
   for (const auto& e : std::filesystem::directory_iterator(out)) {
     const std::string name = e.path().filename().string();

@@ -1,8 +1,8 @@
 #pragma once
 /// \file append_file.hpp
 /// A file that grows while a run flies: created (or emptied) with O_CREAT | O_TRUNC |
-/// O_NOFOLLOW, so a symbolic link planted at its name is refused, never written through, and
-/// appended with write(2) of whole rows only. A write that fails part-way is cut back to the
+/// O_NOFOLLOW, so a symbolic link planted at its name is never written through (it is removed
+/// and the file created in its place), and appended with write(2) of whole rows only. A write that fails part-way is cut back to the
 /// last whole row, so the file always ends on a whole line.
 ///
 /// Threads: one object per thread.
