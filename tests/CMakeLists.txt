@@ -21,12 +21,13 @@ set(AEROBAT_REALTIME_CPU_TESTS
   integration_estimation_flight_test    # UKF flights, one on the real-time executor
   integration_mapping_flight_test
   integration_run_command_test
-  integration_campaign_command_test)    # campaigns of two runs at a time
+  integration_campaign_command_test     # campaigns of two runs at a time
+  integration_flight_recorder_test)     # real-time runs killed and signalled
 
 aerobat_add_test_dir(core LIBS aerobat::core)
 aerobat_add_test_dir(middleware LIBS aerobat::middleware)
 aerobat_add_test_dir(model LIBS aerobat::model Ceres::ceres)
-aerobat_add_test_dir(sim LIBS aerobat::sim)
+aerobat_add_test_dir(sim LIBS aerobat::sim aerobat_opencv)
 aerobat_add_test_dir(estimation LIBS aerobat::estimation aerobat::sim)
 aerobat_add_test_dir(mapping LIBS aerobat::mapping aerobat::sim aerobat_opencv aerobat_octomap)
 # The map predictor's true world in its test is the app's adapter over the simulator.
@@ -37,6 +38,8 @@ aerobat_add_test_dir(control LIBS aerobat::control aerobat::model Ceres::ceres)
 aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)
 # The layering of DESIGN.md §1 (link graph and includes).
 add_subdirectory(architecture)
+# MCAP writer: unit tests and the independent Node reader (tests/mcap/CMakeLists.txt).
+add_subdirectory(mcap)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()

@@ -35,6 +35,7 @@ struct StackEnv {
   /// The clock the planner's wall-clock caps run on: the monotonic clock in real time, null in
   /// lockstep (iteration caps alone end the solves: bit-identical runs). Outlives the stack.
   const core::WallClock* planning_budget = nullptr;
+  FlightRecorder* recorder = nullptr;    ///< telemetry hands it the logs; null: no outputs
 };
 
 /// Every channel and task of a run, owned in one place.
