@@ -28,6 +28,21 @@ MapPtr knownMapSnapshot(const sim::World& world) {
   return mapping::MapSnapshot::build(std::move(grid), mapping::UnknownPolicy::kOccupied, 0, 1);
 }
 
+control::LevelFlightHold levelFlightHold(const Mission& m) {
+  const model::FixedWingDynamics dynamics(m.airframe);
+  control::StateMatrix A;
+  control::InputMatrix B;
+  core::StateVector f;
+  model::linearize(dynamics, m.trim.x, m.trim.u, A, B, &f);
+  return control::LevelFlightHold({.x_trim = m.trim.x,
+                                   .u_trim = m.trim.u,
+                                   .trim_ok = m.trim.success,
+                                   .Q_diag = m.nmpc.tvlqr.Q_diag,
+                                   .R_diag = m.nmpc.tvlqr.R_diag,
+                                   .limits = m.input_limits},
+                                  A, B, f);
+}
+
 std::vector<middleware::Task*> Stack::tasks() const {
   return {sim.get(), estimation.get(), mapping.get(), planning.get(), control.get(), monitor.get(), telemetry.get()};
 }
@@ -97,18 +112,8 @@ PlanningTask::Options planningOptions(const Mission& m, const core::WallClock* b
 
 ControlTask::Options controlOptions(const Mission& m) {
   // The hold's gain, once, before any thread starts (the CARE solve takes milliseconds).
-  const model::FixedWingDynamics dynamics(m.airframe);
-  control::StateMatrix A;
-  control::InputMatrix B;
-  core::StateVector f;
-  model::linearize(dynamics, m.trim.x, m.trim.u, A, B, &f);
-  const control::LevelFlightHoldOptions hold{.x_trim = m.trim.x,
-                                             .u_trim = m.trim.u,
-                                             .trim_ok = m.trim.success,
-                                             .Q_diag = m.nmpc.tvlqr.Q_diag,
-                                             .R_diag = m.nmpc.tvlqr.R_diag,
-                                             .limits = m.input_limits};
-  return {.input_limits = m.input_limits, .hold = std::make_shared<const control::LevelFlightHold>(hold, A, B, f)};
+  return {.input_limits = m.input_limits,
+          .hold = std::make_shared<const control::LevelFlightHold>(levelFlightHold(m))};
 }
 
 TelemetryTask::Options telemetryOptions(const Mission& m, bool quiet) {

@@ -10,8 +10,8 @@
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/apps/control_task.hpp"
 #include "aerobat/apps/mission.hpp"
+#include "aerobat/apps/stack.hpp"
 #include "aerobat/control/level_flight_hold.hpp"
-#include "aerobat/model/linearization.hpp"
 #include "aerobat/core/rotation.hpp"
 #include "aerobat/model/fixed_wing_dynamics.hpp"
 #include "aerobat/model/integrator.hpp"
@@ -55,21 +55,8 @@ HoldResult flyHold(const Mission& m, double yaw, const core::StateVector& pertur
   return r;
 }
 
-/// The hold for the mission's airframe, linearised at its level trim.
-control::LevelFlightHold holdFor(const Mission& m) {
-  const model::FixedWingDynamics dynamics(m.airframe);
-  control::StateMatrix A;
-  control::InputMatrix B;
-  core::StateVector f;
-  model::linearize(dynamics, m.trim.x, m.trim.u, A, B, &f);
-  return control::LevelFlightHold({.x_trim = m.trim.x,
-                                   .u_trim = m.trim.u,
-                                   .trim_ok = m.trim.success,
-                                   .Q_diag = m.nmpc.tvlqr.Q_diag,
-                                   .R_diag = m.nmpc.tvlqr.R_diag,
-                                   .limits = m.input_limits},
-                                  A, B, f);
-}
+/// The hold for the mission's airframe, as the wiring table builds it.
+control::LevelFlightHold holdFor(const Mission& m) { return levelFlightHold(m); }
 
 TEST(LevelFlightHold, LqrRecoversAPerturbedEntryOnEveryHeading) {
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {});

@@ -61,6 +61,9 @@ struct Stack {
 /// The true world as a fully known occupancy grid with its distance field (map: known).
 [[nodiscard]] MapPtr knownMapSnapshot(const sim::World& world);
 
+/// The level-flight hold of the mission's airframe, its LQR linearised at the level trim.
+[[nodiscard]] control::LevelFlightHold levelFlightHold(const Mission& mission);
+
 /// Build the stack of `mission` (the wiring table). Constructs every task — no thread starts.
 [[nodiscard]] std::unique_ptr<Stack> buildStack(const Mission& mission, StackEnv env);
 
