@@ -1,5 +1,6 @@
 #include "aerobat/apps/mission.hpp"
 
+#include <optional>
 #include <sstream>
 
 #include "aerobat/core/config.hpp"
@@ -122,10 +123,20 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   // it where the vehicle will be then, unless the mission says otherwise.
   if (!root.child("planner").has("latency_s")) m.nmpc.latency_s = m.task("planning").deadlineMs() / 1000.0;
   m.estimation_margin_m = root.child("planner").getNumber("estimation_margin_m", 0.0, 0.0, 2.0);
+  // world_texture: the mission's override of the world's wall_texture (keys it leaves out keep
+  // the world's values), so `--vary world_texture.patch_fraction=…` sweeps feature scarcity.
+  // Its base is the world's own texture, so the world loads first when the key is there.
+  std::optional<sim::World> world;
+  if (root.has("world_texture")) {
+    world.emplace(sim::World::loadFile(m.world_path));
+    const sim::WallTextureOptions texture =
+        sim::WallTextureOptions::fromConfig(root.child("world_texture"), world->wallTexture());
+    world.emplace(world->withWallTexture(texture));
+  }
   root.rejectUnknownKeys();
 
   // Resolve the files the mission names; their own errors name their own files.
-  m.world = std::make_shared<const sim::World>(sim::World::loadFile(m.world_path));
+  m.world = std::make_shared<const sim::World>(world ? std::move(*world) : sim::World::loadFile(m.world_path));
   if (!root.child("planner").has("ceiling_m")) m.nmpc.transcription.ceiling_m = m.world->wallHeight();
   m.airframe = model::loadAirframe(m.airframe_path);
   const auto& lim = m.airframe.limits;
