@@ -1,7 +1,7 @@
 #include "aerobat/apps/mapping_task.hpp"
 
+#include <algorithm>
 #include <chrono>
-#include <cmath>
 
 #include <opencv2/core.hpp>
 

@@ -29,6 +29,7 @@ Wiring::TaskInfo& Wiring::taskInfo(std::string_view task) {
 }
 
 void Wiring::connect(ChannelId id, const char* kind, std::size_t capacity, std::string_view task, bool produces) {
+  TaskInfo& holder = taskInfo(task);
   auto it = std::find_if(channels_.begin(), channels_.end(), [&](const ChannelInfo& c) { return c.name == id.name; });
   if (it == channels_.end()) {
     channels_.push_back({id.name, id.type, kind, capacity, {}, {}});
@@ -48,11 +49,7 @@ void Wiring::connect(ChannelId id, const char* kind, std::size_t capacity, std::
     }
     c.consumers.push_back(who);
   }
-  // The DeadlineMonitor's queue names its producer without a declared endpoint holder.
-  const bool declared = std::any_of(tasks_.begin(), tasks_.end(), [&](const TaskInfo& t) { return t.config.name == who; });
-  if (!declared) return;
-  auto& list = produces ? taskInfo(task).out : taskInfo(task).in;
-  list.push_back(c.name);
+  (produces ? holder.out : holder.in).push_back(c.name);
 }
 
 std::string Wiring::text() const {
