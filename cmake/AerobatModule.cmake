@@ -7,8 +7,14 @@ if(AEROBAT_SANITIZER STREQUAL "asan")
 elseif(AEROBAT_SANITIZER STREQUAL "tsan")
   target_compile_options(aerobat_flags INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(aerobat_flags INTERFACE -fsanitize=thread)
+elseif(AEROBAT_SANITIZER STREQUAL "fuzzer")
+  # Preset fuzz (clang): coverage feedback for libFuzzer in project code, ASan+UBSan; only the
+  # fuzz targets link the fuzzer itself (tests/fuzz/CMakeLists.txt).
+  target_compile_options(aerobat_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=undefined)
+  target_link_options(aerobat_flags INTERFACE -fsanitize=address,undefined)
 elseif(NOT AEROBAT_SANITIZER STREQUAL "")
-  message(FATAL_ERROR "AEROBAT_SANITIZER must be '', 'asan' or 'tsan', got '${AEROBAT_SANITIZER}'")
+  message(FATAL_ERROR "AEROBAT_SANITIZER must be '', 'asan', 'tsan' or 'fuzzer', got '${AEROBAT_SANITIZER}'")
 endif()
 
 # aerobat_add_module(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])

@@ -1,5 +1,6 @@
 #include "aerobat/apps/cli.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -291,6 +292,31 @@ TrimArgs parseTrimArgs(const std::vector<std::string>& args) {
   if (r.airframe.empty()) throw ConfigError("trim: an airframe file is required");
   if (r.speed_mps == 0.0) throw ConfigError("trim: --speed V is required");
   return r;
+}
+
+SummarizeArgs parseSummarizeArgs(const std::vector<std::string>& args) {
+  if (args.size() != 1 || args[0].empty() || args[0][0] == '-') {
+    throw ConfigError("summarize: expected one run folder, DIR (usage: aerobat summarize DIR)");
+  }
+  return SummarizeArgs{args[0]};
+}
+
+CommandLine parseCommandLine(int argc, const char* const* argv) {
+  const std::vector<std::string> all(argv + 1, argv + std::max(argc, 1));
+  if (all.empty()) return HelpArgs{.requested = false};
+  const std::string& command = all[0];
+  if (command == "--help" || command == "-h" || command == "help") return HelpArgs{};
+  const std::vector<std::string> args(all.begin() + 1, all.end());
+  if (command == "run") return parseRunArgs(args);
+  if (command == "render") return parseRenderArgs(args);
+  if (command == "trim") return parseTrimArgs(args);
+  if (command == "monitor") return parseMonitorArgs(args);
+  if (command == "campaign") return parseCampaignArgs(args);
+  if (command == "summarize") {
+    if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) return HelpArgs{};
+    return parseSummarizeArgs(args);
+  }
+  throw ConfigError("unknown command '" + command + "' (see aerobat --help)");
 }
 
 const char* usageText() {

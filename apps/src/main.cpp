@@ -2,8 +2,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <string>
-#include <vector>
+#include <variant>
 
 #include "aerobat/apps/campaign_command.hpp"
 #include "aerobat/apps/cli.hpp"
@@ -13,36 +12,32 @@
 #include "aerobat/apps/tool_commands.hpp"
 #include "aerobat/core/config.hpp"
 
-int main(int argc, char** argv) {
-  using namespace aerobat::apps;
-  const std::vector<std::string> all(argv + 1, argv + argc);
-  if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
-    std::fputs(usageText(), all.empty() ? stderr : stdout);
-    return all.empty() ? 2 : 0;
+namespace {
+
+using namespace aerobat::apps;
+
+/// Runs the parsed command; returns the exit code.
+struct Dispatch {
+  int operator()(const HelpArgs& h) const {
+    std::fputs(usageText(), h.requested ? stdout : stderr);
+    return h.requested ? 0 : 2;
   }
-  const std::string command = all[0];
-  const std::vector<std::string> args(all.begin() + 1, all.end());
+  int operator()(const RunArgs& a) const { return runCommand(a); }
+  int operator()(const RenderArgs& a) const { return renderCommand(a); }
+  int operator()(const TrimArgs& a) const { return trimCommand(a); }
+  int operator()(const MonitorArgs& a) const { return monitorCommand(a); }
+  int operator()(const SummarizeArgs& a) const { return summarizeCommand(a.dir); }
+  // Runs are child processes of this very executable.
+  int operator()(const CampaignArgs& a) const {
+    return campaignCommand(a, std::filesystem::read_symlink("/proc/self/exe"));
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
   try {
-    if (command == "run") return runCommand(parseRunArgs(args));
-    if (command == "render") return renderCommand(parseRenderArgs(args));
-    if (command == "trim") return trimCommand(parseTrimArgs(args));
-    if (command == "monitor") return monitorCommand(parseMonitorArgs(args));
-    if (command == "summarize") {
-      if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
-        std::fputs(usageText(), stdout);
-        return 0;
-      }
-      if (args.size() != 1 || args[0].empty() || args[0][0] == '-') {
-        throw aerobat::core::ConfigError("summarize: expected one run folder, DIR (usage: aerobat summarize DIR)");
-      }
-      return summarizeCommand(args[0]);
-    }
-    if (command == "campaign") {
-      // Runs are child processes of this very executable.
-      return campaignCommand(parseCampaignArgs(args), std::filesystem::read_symlink("/proc/self/exe"));
-    }
-    std::fprintf(stderr, "aerobat: unknown command '%s' (see aerobat --help)\n", command.c_str());
-    return 2;
+    return std::visit(Dispatch{}, parseCommandLine(argc, argv));
   } catch (const aerobat::core::ConfigError& e) {
     std::fprintf(stderr, "aerobat: %s\n", e.what());
     return 2;

@@ -12,7 +12,6 @@ namespace aerobat::planning::detail {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kUnbounded = std::numeric_limits<double>::max();
 constexpr double kMinWidth = 1e-9;   // Ceres rejects lower >= upper
 constexpr double kHardMargin = 0.1;  // hard bounds lie at least this far outside the soft ones

@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "aerobat/core/modes.hpp"
@@ -68,12 +69,31 @@ struct TrimArgs {
   double speed_mps = 0.0;
 };
 
+/// `aerobat --help` (or `help`, `-h`, `summarize --help`): usage on stdout, exit 0; `aerobat`
+/// with no arguments: usage on stderr, exit 2.
+struct HelpArgs {
+  bool requested = true;  ///< false: no arguments at all
+};
+
+struct SummarizeArgs {
+  std::string dir;
+};
+
+/// A parsed command line: which command, with its arguments.
+using CommandLine = std::variant<HelpArgs, RunArgs, CampaignArgs, MonitorArgs, RenderArgs, TrimArgs, SummarizeArgs>;
+
+/// Parse the whole command line (`argv[0]` is the program; argc >= 1). Parsing only, nothing
+/// runs: an unknown command or a malformed argument throws core::ConfigError with a one-line
+/// message. The `aerobat` executable's main() and the command-line fuzz target call this.
+[[nodiscard]] CommandLine parseCommandLine(int argc, const char* const* argv);
+
 /// Parse helpers, public for tests.
 [[nodiscard]] RunArgs parseRunArgs(const std::vector<std::string>& args);
 [[nodiscard]] CampaignArgs parseCampaignArgs(const std::vector<std::string>& args);
 [[nodiscard]] MonitorArgs parseMonitorArgs(const std::vector<std::string>& args);
 [[nodiscard]] RenderArgs parseRenderArgs(const std::vector<std::string>& args);
 [[nodiscard]] TrimArgs parseTrimArgs(const std::vector<std::string>& args);
+[[nodiscard]] SummarizeArgs parseSummarizeArgs(const std::vector<std::string>& args);
 [[nodiscard]] OverrunInjection parseInjection(const std::string& text);
 
 /// The usage text printed by `aerobat --help`.

@@ -1,0 +1,12 @@
+# S-bend: a right then a left corner.
+name: s_bend
+world: ../worlds/s_bend.yaml
+airframe: ../airframes/edge540.yaml
+start: {position: [5, 17.65, 1.5], yaw: 0, speed: 6.0}
+goal: {position: [33, 4.65, 1.5], tolerance_m: 0.5}
+initial_perturbation: {position_m: 0.2, orientation_rad: 0.1}   # thesis §6.6.5
+time_limit_s: 40
+sensor: lidar
+map: known
+estimator: truth
+dds: {enabled: true, domain: 0, interface: lo}
