@@ -1,10 +1,11 @@
 # Thin wrapper over CMake presets. Every target installs missing dependencies first.
 JOBS ?= 2
 MISSION ?= config/missions/default.yaml
+FUZZ_SECONDS ?= 60
 ARGS ?=
 BIN := build/release/apps/aerobat
 
-.PHONY: all deps build run test bench asan tsan debug format clean
+.PHONY: all deps build run test bench asan tsan fuzz debug format clean
 
 all: build
 
@@ -35,6 +36,12 @@ tsan: deps
 	cmake --preset tsan
 	cmake --build --preset tsan -j $(JOBS)
 	ctest --preset tsan -j $(JOBS) --timeout 1200
+
+# libFuzzer targets (clang, ASan+UBSan; tests/fuzz/): build, then run each for FUZZ_SECONDS.
+fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	bash tests/fuzz/run_fuzzers.sh build/fuzz $(FUZZ_SECONDS)
 
 debug: deps
 	cmake --preset debug

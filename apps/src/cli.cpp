@@ -88,6 +88,12 @@ void checkSet(const std::string& kv) {
   }
 }
 
+/// An empty argument where a command expects a file (e.g. `run ""`): refused here, or it
+/// would fail later with an error that names no file.
+[[noreturn]] void emptyFileName(const std::string& command, const std::string& usage) {
+  throw ConfigError(command + ": empty file name (expected " + usage + ")");
+}
+
 [[noreturn]] void unknownFlag(const std::string& command, const std::string& flag) {
   throw ConfigError(command + ": unknown argument '" + flag + "' (see aerobat --help)");
 }
@@ -145,6 +151,8 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
       r.quiet = true;
     } else if (!a.empty() && a[0] == '-') {
       unknownFlag("run", a);
+    } else if (a.empty()) {
+      emptyFileName("run", "MISSION.yaml");
     } else if (!have_mission) {
       r.mission = a;
       have_mission = true;
@@ -186,6 +194,8 @@ CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
       r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, kMaxSeed));
     } else if (!a.empty() && a[0] == '-') {
       unknownFlag("campaign", a);
+    } else if (a.empty()) {
+      emptyFileName("campaign", "MISSION.yaml");
     } else if (r.mission.empty()) {
       r.mission = a;
     } else {
@@ -261,6 +271,8 @@ RenderArgs parseRenderArgs(const std::vector<std::string>& args) {
       checkSet(r.sets.back());
     } else if (!a.empty() && a[0] == '-') {
       unknownFlag("render", a);
+    } else if (a.empty()) {
+      emptyFileName("render", "WORLD.yaml");
     } else if (r.world.empty()) {
       r.world = a;
     } else {
@@ -283,6 +295,8 @@ TrimArgs parseTrimArgs(const std::vector<std::string>& args) {
       if (!(r.speed_mps > 0.0)) throw ConfigError("--speed: must be > 0 m/s");
     } else if (!a.empty() && a[0] == '-') {
       unknownFlag("trim", a);
+    } else if (a.empty()) {
+      emptyFileName("trim", "AIRFRAME.yaml");
     } else if (r.airframe.empty()) {
       r.airframe = a;
     } else {

@@ -12,6 +12,10 @@ make_dds_sample_seeds, a C++ tool: they are Cyclone DDS's encoding.)
   target's input format), the image renamed map.pgm. Plus plain (P2), 16-bit and negated
   variants of one world.
 
+It also writes the libFuzzer dictionaries cli.dict (commands and flags, from
+apps/src/cli.cpp) and mission.dict (every key a loader reads and every mode name, from the
+sources), which run_fuzzers.sh passes with -dict.
+
 Plain python3, no third-party modules:  python3 tests/fuzz/make_corpus.py
 """
 
@@ -144,7 +148,38 @@ def world_seeds():
     return seeds
 
 
+SOURCE_DIRS = ["core", "model", "middleware", "sim", "estimation", "mapping", "planning", "control", "apps"]
+KEY_CALL = re.compile(r'\b(?:get|getNumber|getInt|getEnum|getNumbers|getVec3|getPath|child|has|require)'
+                      r'(?:<[^>(]*>)?\("([A-Za-z_0-9]+)"')
+ENUM_NAME = re.compile(r'\{[A-Za-z_:]+, "([a-z_0-9]+)"\}')
+
+
+def sources():
+    for d in SOURCE_DIRS:
+        for base, _, files in os.walk(os.path.join(ROOT, d)):
+            for f in sorted(files):
+                if f.endswith((".cpp", ".hpp")):
+                    yield open(os.path.join(base, f), encoding="utf-8").read()
+
+
+def write_dict(path, words):
+    lines = ['"%s"' % w.replace("\\", "\\\\").replace('"', '\\"') for w in sorted(set(words))]
+    write(path, ("\n".join(lines) + "\n").encode())
+
+
+def dictionaries():
+    keys = set()
+    for text in sources():
+        keys.update(KEY_CALL.findall(text))
+        keys.update(ENUM_NAME.findall(text))
+    write_dict(os.path.join(HERE, "mission.dict"), [k + ":" for k in keys] + list(keys) + ["#--set", "=", "."])
+    cli = open(os.path.join(ROOT, "apps", "src", "cli.cpp"), encoding="utf-8").read()
+    flags = re.findall(r'"(--?[a-z][a-z-=]*)"', cli) + re.findall(r'command == "([a-z]+)"', cli)
+    write_dict(os.path.join(HERE, "cli.dict"), flags + ["overrun:", "every=", "ms=", "realtime", "lockstep"])
+
+
 def main():
+    dictionaries()
     corpus = os.path.join(HERE, "corpus")
     for name, args in CLI.items():
         write(os.path.join(corpus, "cli", name + ".txt"), ("\n".join(args) + "\n").encode())

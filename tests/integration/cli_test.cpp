@@ -1,6 +1,8 @@
 #include "aerobat/apps/cli.hpp"
 
 #include <functional>
+#include <variant>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -134,6 +136,38 @@ TEST(Cli, RenderPoseMustBeFinite) {
   }
   EXPECT_EQ(errorOf([] { (void)parseRenderArgs({"w.yaml", "--pose", "8,9.6,1.5,nan", "--out", "d"}); }),
             "--pose yaw: 'nan' is not a finite number");
+}
+
+// Found by the cli fuzz target (tests/fuzz/regressions/cli/run_empty_mission_name.txt):
+// `run ""` failed later with ": file not found", naming nothing.
+TEST(Cli, AnEmptyFileNameIsRefusedNamingTheCommand) {
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({""}); }), "run: empty file name (expected MISSION.yaml)");
+  EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"", "--runs", "1", "--out", "o"}); }),
+            "campaign: empty file name (expected MISSION.yaml)");
+  EXPECT_EQ(errorOf([] { (void)parseRenderArgs({"", "--pose", "1,2,1,0", "--out", "o"}); }),
+            "render: empty file name (expected WORLD.yaml)");
+  EXPECT_EQ(errorOf([] { (void)parseTrimArgs({"", "--speed", "6"}); }), "trim: empty file name (expected AIRFRAME.yaml)");
+}
+
+/// parseCommandLine over a whole argv, as main() calls it.
+CommandLine parseArgv(std::vector<const char*> args) {
+  args.insert(args.begin(), "aerobat");
+  return parseCommandLine(static_cast<int>(args.size()), args.data());
+}
+
+TEST(Cli, CommandLineDispatchesToEachCommandsParser) {
+  EXPECT_FALSE(std::get<HelpArgs>(parseArgv({})).requested);
+  EXPECT_TRUE(std::get<HelpArgs>(parseArgv({"--help"})).requested);
+  EXPECT_TRUE(std::get<HelpArgs>(parseArgv({"summarize", "-h"})).requested);
+  EXPECT_EQ(std::get<RunArgs>(parseArgv({"run", "m.yaml", "--seed", "3"})).seed.value(), 3u);
+  EXPECT_EQ(std::get<CampaignArgs>(parseArgv({"campaign", "m.yaml", "--runs", "2", "--out", "o"})).runs, 2);
+  EXPECT_EQ(std::get<MonitorArgs>(parseArgv({"monitor", "--domain", "4"})).domain, 4);
+  EXPECT_EQ(std::get<RenderArgs>(parseArgv({"render", "w.yaml", "--pose", "1,2,1,0", "--out", "o"})).world, "w.yaml");
+  EXPECT_EQ(std::get<TrimArgs>(parseArgv({"trim", "a.yaml", "--speed", "6"})).airframe, "a.yaml");
+  EXPECT_EQ(std::get<SummarizeArgs>(parseArgv({"summarize", "out/run"})).dir, "out/run");
+  EXPECT_EQ(errorOf([] { (void)parseArgv({"fly"}); }), "unknown command 'fly' (see aerobat --help)");
+  EXPECT_EQ(errorOf([] { (void)parseArgv({"summarize", "a", "b"}); }),
+            "summarize: expected one run folder, DIR (usage: aerobat summarize DIR)");
 }
 
 }  // namespace
