@@ -9,7 +9,8 @@
 #   bash tests/fuzz/run_fuzzers.sh [BUILD=build/fuzz] [SECONDS=60]     (FUZZ_TARGETS="cli world" picks)
 set -uo pipefail
 
-BUILD=${1:-build/fuzz}
+# Absolute: the mission target works in its own scratch folder (its current directory).
+BUILD=$(realpath -m "${1:-build/fuzz}")
 SECONDS_EACH=${2:-60}
 TARGETS=${FUZZ_TARGETS:-cli mission world dds_sample}
 SRC=$(cd "$(dirname "$0")" && pwd)
