@@ -164,10 +164,20 @@ std::filesystem::path ConfigNode::getPath(const std::string& key, const std::str
 
 void ConfigNode::rejectUnknownKeys() const { rejectUnknownIn(node_, prefix_); }
 
+std::string ConfigNode::keyNameAt(const YAML::Node& key, const std::string& map_path) const {
+  if (key.IsScalar()) return key.Scalar();
+  if (key.IsNull()) return "null";
+  const std::string problem = (map_path.empty() ? "" : map_path + ": ") + (key.IsSequence() ? "a list" : "a map") +
+                              " is used as a key (a key must be a name)";
+  const auto by = ctx_->set_by.find(map_path);
+  if (by != ctx_->set_by.end()) throw ConfigError("--set " + by->second + ": " + problem);
+  throw ConfigError(ctx_->file + ":" + std::to_string(key.Mark().line + 1) + ": " + problem);
+}
+
 void ConfigNode::rejectUnknownIn(const YAML::Node& node, const std::string& prefix) const {
   if (!node.IsMap()) return;
   for (const auto& kv : node) {
-    const std::string name = kv.first.as<std::string>();
+    const std::string name = keyNameAt(kv.first, prefix);
     const std::string path = prefix.empty() ? name : prefix + "." + name;
     if (ctx_->used.count(path) == 0) {
       std::vector<std::string> siblings;

@@ -102,7 +102,7 @@ std::vector<FlatPlateSurface> readSurfaces(const core::ConfigNode& parent) {
   const core::ConfigNode n = parent.child("surfaces");
   std::vector<FlatPlateSurface> out;
   for (const auto& kv : n.yaml()) {
-    const std::string name = kv.first.as<std::string>();
+    const std::string name = n.keyName(kv.first);
     out.push_back(readSurface(n.child(name), name));
   }
   if (out.empty()) parent.fail("surfaces", "at least one surface is required");

@@ -14,7 +14,7 @@ constexpr long kMaxSeed = 0xFFFFFFFFL;
 void rejectUnknown(const core::ConfigNode& node) {
   if (!node.yaml().IsMap()) return;
   for (const auto& kv : node.yaml()) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = node.keyName(kv.first);
     if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end()) {
       node.fail(key, "unknown key (allowed here: " + core::joinWords(kKeys) + ")");
     }

@@ -17,7 +17,7 @@ const std::vector<std::string> kWorldKeys = {"image",       "resolution", "origi
 
 void rejectUnknownWorldKeys(const ConfigNode& cfg) {
   for (const auto& kv : cfg.yaml()) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = cfg.keyName(kv.first);
     if (std::find(kWorldKeys.begin(), kWorldKeys.end(), key) == kWorldKeys.end()) {
       cfg.fail(key, "unknown key (allowed here: " + core::joinWords(kWorldKeys) + ")");
     }

@@ -101,6 +101,21 @@ TEST(ConfigNode, AnUnknownDottedOverrideNamesTheWholeKeyAndSet) {
             "--set planner.sub.key: unknown key 'planner.sub' (allowed here: rate_hz)");
 }
 
+// Found by the mission fuzz target (tests/fuzz/regressions/mission/sequence_as_key.yaml): a
+// list used as a key — `{position, [4, 2.6, 1.5]}` is a map whose second key is a list — threw
+// yaml-cpp's bad conversion out of rejectUnknownKeys (exit 1, no file, no key).
+TEST(ConfigNode, AListOrAMapUsedAsAKeyIsAConfigErrorNamingFileAndLine) {
+  auto c = ConfigNode::parse("name: x\nstart: {position, [4, 2.6, 1.5], yaw: 0}\n", "m.yaml");
+  (void)c.get<std::string>("name", "");
+  (void)c.child("start").getVec3("position", Eigen::Vector3d::Zero());  // `position` is null: the default
+  EXPECT_EQ(errorOf([&] { c.rejectUnknownKeys(); }), "m.yaml:2: start: a list is used as a key (a key must be a name)");
+  auto top = ConfigNode::parse("? {a: 1}\n: 2\n", "w.yaml");
+  EXPECT_EQ(errorOf([&] { top.rejectUnknownKeys(); }), "w.yaml:1: a map is used as a key (a key must be a name)");
+  for (const auto& kv : top.yaml()) {
+    EXPECT_EQ(errorOf([&] { (void)top.keyName(kv.first); }), "w.yaml:1: a map is used as a key (a key must be a name)");
+  }
+}
+
 TEST(ConfigNode, FileErrors) {
   EXPECT_EQ(errorOf([] { (void)ConfigNode::loadFile("/nonexistent/m.yaml"); }), "/nonexistent/m.yaml: file not found");
   const std::string path = ::testing::TempDir() + "/bad.yaml";

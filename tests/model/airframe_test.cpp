@@ -147,6 +147,9 @@ TEST(Airframe, BadValuesNameTheirKey) {
   expectErrorNaming([](YAML::Node& r) { r["surfaces"]["elevator"]["hinge"] = 0.1; },
                     "surfaces.elevator.hinge");
   expectErrorNaming([](YAML::Node& r) { r["propeller"]["diameter"] = 0.2; }, "propeller.diameter");
+  // The bug class the fuzz targets found in missions and worlds: a list as a surface's name.
+  expectErrorNaming([](YAML::Node& r) { r["surfaces"][YAML::Node(std::vector<double>{1, 2})] = 0.5; },
+                    "surfaces: a list is used as a key");
 }
 
 TEST(Airframe, LoadAirframeRejectsUnknownKeysAndMissingFiles) {

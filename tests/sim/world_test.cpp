@@ -140,6 +140,12 @@ TEST(World, ConfigErrorsNameFileAndKey) {
                   {file, "landmarks", "outside the world"});
   expectLoadError(writeBoxWorld(dir, boxYaml("wall_height: 3\nlandmarks: 5\n")), {file, "landmarks"});
   expectLoadError(writeBoxWorld(dir, boxYaml("wall_height: 3\nwall_hieght: 3\n")), {file, "wall_hieght", "unknown key"});
+  // Found by the world fuzz target (tests/fuzz/regressions/world/sequence_as_key.bin): a list
+  // as a key threw yaml-cpp's bad conversion (exit 1, no file).
+  expectLoadError(writeBoxWorld(dir, boxYaml("wall_height: 3\n? - [1, 2, 1]\n: 0\n")),
+                  {file + ":8", "a list is used as a key"});
+  expectLoadError(writeBoxWorld(dir, boxYaml("wall_height: 3\nwall_texture: {[1, 2]: 0.5}\n")),
+                  {file + ":8", "wall_texture: a list is used as a key"});
   {
     std::string y = boxYaml("wall_height: 3\n");
     y.replace(y.find("negate: 0"), 9, "negate: 2");

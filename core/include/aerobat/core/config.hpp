@@ -76,6 +76,12 @@ class ConfigNode {
   /// current directory when it came from an override).
   [[nodiscard]] std::filesystem::path getPath(const std::string& key, const std::string& fallback) const;
 
+  /// The name of `key`, a key of this node's map as iterated from yaml(). Throws ConfigError
+  /// naming the file (and line) when it is a list or a map (YAML allows `? [1, 2]: x`, or
+  /// `{position, [4, 2]}`, which makes `[4, 2]` a key): a key must be a name. A null key reads
+  /// as "null", which no options struct knows.
+  [[nodiscard]] std::string keyName(const YAML::Node& key) const { return keyNameAt(key, prefix_); }
+
   /// Throw ConfigError for the first key in this subtree that no getter asked for.
   void rejectUnknownKeys() const;
 
@@ -103,6 +109,7 @@ class ConfigNode {
   void markUsed(const std::string& key) const;
   [[nodiscard]] std::string valueText(const std::string& key) const;
   void rejectUnknownIn(const YAML::Node& node, const std::string& prefix) const;
+  [[nodiscard]] std::string keyNameAt(const YAML::Node& key, const std::string& map_path) const;
 
   template <typename T>
   T convert(const std::string& key) const {
