@@ -88,7 +88,7 @@ class SampleCodec {
     }
     types_[static_cast<std::size_t>(id)] = sd->type;
     ddsi_serdata_unref(sd);
-    holders_[static_cast<std::size_t>(id)] = std::make_shared<Holder<T>>(std::move(writer), std::move(reader));
+    holders_[static_cast<std::size_t>(id)] = std::make_unique<Holder<T>>(std::move(writer), std::move(reader));
   }
 
   [[nodiscard]] const ddsi_sertype* type(dds::TopicId id) const { return types_.at(static_cast<std::size_t>(id)); }
@@ -106,7 +106,7 @@ class SampleCodec {
 
   dds::Participant participant_;
   std::array<const ddsi_sertype*, dds::kAllTopics.size()> types_{};
-  std::array<std::shared_ptr<HolderBase>, dds::kAllTopics.size()> holders_{};
+  std::array<std::unique_ptr<HolderBase>, dds::kAllTopics.size()> holders_{};
 };
 
 }  // namespace aerobat::fuzz

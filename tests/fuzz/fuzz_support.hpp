@@ -4,8 +4,6 @@
 /// folder for the files an input becomes, and splitting an input into its parts. Compiled
 /// into the libFuzzer binaries (preset `fuzz`) and into the replay tests (preset `release`).
 
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdio>
 #include <exception>

@@ -7,8 +7,6 @@
 // `world=config/worlds/zigzag.yaml` resolves as from the source tree). loadMission must either
 // return a mission or throw core::ConfigError (the one-line error, exit 2); any other
 // exception, a crash or a sanitizer report is a finding.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
