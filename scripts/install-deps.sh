@@ -11,6 +11,7 @@ PACKAGES=(
   libboost-dev libreaderwriterqueue-dev rt-tests nlohmann-json3-dev
   libzstd-dev liblz4-dev zlib1g-dev
   clang-format
+  slurm-wlm munge
 )
 
 missing=()

@@ -15,11 +15,14 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
 #include "aerobat/apps/atomic_file.hpp"
+#include "aerobat/apps/campaign_backend.hpp"
+#include "aerobat/apps/campaign_slurm.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/run_outputs.hpp"
 #include "aerobat/core/config.hpp"
@@ -60,31 +63,10 @@ class CampaignSignalGuard {
 
 using Clock = std::chrono::steady_clock;
 
-struct Job {
-  std::size_t cell = 0;
-  std::size_t run = 0;
-  unsigned long seed = 0;
-  std::filesystem::path dir;
-};
-
 struct Running {
-  Job job;
+  std::size_t job = 0;
   Clock::time_point started;
 };
-
-std::vector<std::string> runArguments(const CampaignArgs& args, const CampaignCell& cell, const Job& job) {
-  std::vector<std::string> a = {"aerobat", "run", args.mission, "--clock", "lockstep", "--seed",
-                                std::to_string(job.seed), "--out", job.dir.string(), "--quiet", "--no-dds"};
-  for (const auto& s : args.sets) {
-    a.push_back("--set");
-    a.push_back(s);
-  }
-  for (const auto& [k, v] : cell) {
-    a.push_back("--set");
-    a.push_back(k + "=" + v);
-  }
-  return a;
-}
 
 /// Start one `aerobat run` child with stdout and stderr in DIR/run.log. Throws on failure.
 pid_t spawnRun(const std::filesystem::path& exe, const std::vector<std::string>& argv_strings,
@@ -189,19 +171,10 @@ void makeRunDir(const std::filesystem::path& out, const std::filesystem::path& d
 }
 
 /// What the run `job` left, given its wait status; `interrupted`: the campaign is stopping.
-CampaignRunResult collectRun(const Job& job, int status, bool interrupted) {
-  CampaignRunResult r;
+CampaignRunResult collectRun(const CampaignJob& job, int status, bool interrupted) {
   const bool exited_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  if (exited_ok) {
-    try {
-      r = readRunSummary(job.dir / "summary.json");
-    } catch (const std::exception& e) {
-      r.failure = e.what();
-    }
-  } else {
-    r.failure = exitText(status);
-    const std::string last = lastLogLine(job.dir / "run.log");
-    if (!last.empty()) r.failure += ": " + last;
+  CampaignRunResult r = collectRunFolder(job.dir, exited_ok, exited_ok ? "" : exitText(status));
+  if (!exited_ok) {
     // Stopped with the campaign: by the signal itself, or exiting 128 + its number.
     r.aborted = interrupted && (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) > 128));
   }
@@ -209,7 +182,93 @@ CampaignRunResult collectRun(const Job& job, int status, bool interrupted) {
   return r;
 }
 
+/// `--backend local`: the runs as child processes of this one, at most --jobs at a time, in
+/// job order.
+class LocalPool final : public CampaignBackend {
+ public:
+  LocalPool(const CampaignArgs& args, const std::vector<CampaignCell>& cells, std::filesystem::path exe)
+      : args_(args), cells_(cells), exe_(std::move(exe)) {}
+
+  [[nodiscard]] std::string where() const override { return std::to_string(args_.jobs) + " at a time"; }
+
+  void run(const std::vector<CampaignJob>& jobs, const CampaignRunDone& done) override {
+    const std::filesystem::path out = args_.out_dir;
+    std::map<pid_t, Running> running;
+    std::size_t next = 0;
+    bool forwarded = false;
+    while (next < jobs.size() || !running.empty()) {
+      const bool stopping = g_campaign_interrupted.load();
+      while (!stopping && next < jobs.size() && static_cast<long>(running.size()) < args_.jobs) {
+        const CampaignJob& job = jobs[next];
+        makeRunDir(out, job.dir);
+        const pid_t pid = spawnRun(exe_, campaignRunArguments(args_, cells_[job.cell], job), job.dir / "run.log");
+        running[pid] = {next++, Clock::now()};
+      }
+      if (stopping && !forwarded) {
+        // Runs in our process group got a terminal's SIGINT themselves; a signal sent to the
+        // campaign alone is passed on so that every run stops and writes its outputs.
+        for (const auto& [pid, r] : running) kill(pid, SIGTERM);
+        forwarded = true;
+      }
+      if (running.empty()) break;
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, 0);
+      if (pid < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+      }
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      const Running ended = it->second;
+      running.erase(it);
+      const double wall_s = std::chrono::duration<double>(Clock::now() - ended.started).count();
+      CampaignRunResult r = collectRun(jobs[ended.job], status, g_campaign_interrupted.load());
+      r.wall_s = wall_s;
+      done(ended.job, r);
+    }
+  }
+
+ private:
+  const CampaignArgs& args_;
+  const std::vector<CampaignCell>& cells_;
+  std::filesystem::path exe_;
+};
+
 }  // namespace
+
+bool campaignInterrupted() { return g_campaign_interrupted.load(); }
+
+void makeCampaignRunDir(const std::filesystem::path& out, const std::filesystem::path& dir) { makeRunDir(out, dir); }
+
+std::vector<std::string> campaignRunArguments(const CampaignArgs& args, const CampaignCell& cell, const CampaignJob& job) {
+  std::vector<std::string> a = {"aerobat", "run", args.mission, "--clock", "lockstep", "--seed",
+                                std::to_string(job.seed), "--out", job.dir.string(), "--quiet", "--no-dds"};
+  for (const auto& s : args.sets) {
+    a.push_back("--set");
+    a.push_back(s);
+  }
+  for (const auto& [k, v] : cell) {
+    a.push_back("--set");
+    a.push_back(k + "=" + v);
+  }
+  return a;
+}
+
+CampaignRunResult collectRunFolder(const std::filesystem::path& dir, bool exited_ok, const std::string& failure) {
+  CampaignRunResult r;
+  if (exited_ok) {
+    try {
+      r = readRunSummary(dir / "summary.json");
+    } catch (const std::exception& e) {
+      r.failure = e.what();
+    }
+  } else {
+    r.failure = failure;
+    const std::string last = lastLogLine(dir / "run.log");
+    if (!last.empty()) r.failure += ": " + last;
+  }
+  return r;
+}
 
 std::vector<CampaignCell> campaignCells(const CampaignArgs& args) {
   std::vector<CampaignCell> cells = {CampaignCell{}};
@@ -279,15 +338,18 @@ CampaignRunResult readRunSummary(const std::filesystem::path& summary_json) {
   return r;
 }
 
-int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe) {
+int campaignCommand(const CampaignArgs& given, const std::filesystem::path& exe) {
+  // A resumed campaign is the one recorded when it was submitted (and validated then).
+  const bool resuming = !given.resume_dir.empty();
+  const CampaignArgs args = resuming ? recordedSlurmCampaign(given) : given;
   const std::vector<CampaignCell> cells = campaignCells(args);
-  validateCampaign(args, cells);
+  if (!resuming) validateCampaign(args, cells);
   if (!std::filesystem::exists(exe)) throw std::runtime_error("cannot find the aerobat executable at " + exe.string());
   const std::filesystem::path out = args.out_dir;
   prepareOutputDir(out);
 
   std::vector<CampaignCellResult> results(cells.size());
-  std::vector<Job> jobs;
+  std::vector<CampaignJob> jobs;
   // Seed-major order: a partial campaign (Ctrl-C) has every setting at similar run counts.
   for (std::size_t r = 0; r < static_cast<std::size_t>(args.runs); ++r) {
     for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -299,64 +361,45 @@ int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe) 
     results[c].cell = cells[c];
     results[c].runs.resize(static_cast<std::size_t>(args.runs));
   }
-  std::printf("campaign: %zu setting(s) x %ld run(s) = %zu lockstep runs, %ld at a time, outputs in %s\n", cells.size(),
-              args.runs, jobs.size(), args.jobs, out.string().c_str());
+  std::unique_ptr<CampaignBackend> backend;
+  if (args.backend == CampaignArgs::Backend::kSlurm) {
+    backend = makeSlurmBackend(args, cells, exe);
+  } else {
+    backend = std::make_unique<LocalPool>(args, cells, exe);
+  }
+  std::printf("campaign: %zu setting(s) x %ld run(s) = %zu lockstep runs, %s, outputs in %s\n", cells.size(),
+              args.runs, jobs.size(), backend->where().c_str(), out.string().c_str());
   std::fflush(stdout);
 
   CampaignSignalGuard guard;
-  std::map<pid_t, Running> running;
-  std::size_t next = 0, finished = 0, crashed = 0;
+  std::vector<bool> reported(jobs.size(), false);
+  std::size_t finished = 0, crashed = 0;
   const Clock::time_point t0 = Clock::now();
-  bool forwarded = false;
-  while (next < jobs.size() || !running.empty()) {
-    const bool stopping = g_campaign_interrupted.load();
-    while (!stopping && next < jobs.size() && static_cast<long>(running.size()) < args.jobs) {
-      const Job& job = jobs[next++];
-      makeRunDir(out, job.dir);
-      const pid_t pid = spawnRun(exe, runArguments(args, cells[job.cell], job), job.dir / "run.log");
-      running[pid] = {job, Clock::now()};
-    }
-    if (stopping && !forwarded) {
-      // Runs in our process group got a terminal's SIGINT themselves; a signal sent to the
-      // campaign alone is passed on so that every run stops and writes its outputs.
-      for (const auto& [pid, r] : running) kill(pid, SIGTERM);
-      forwarded = true;
-    }
-    if (running.empty()) break;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const Running done = it->second;
-    running.erase(it);
-    const double wall_s = std::chrono::duration<double>(Clock::now() - done.started).count();
-    CampaignRunResult r = collectRun(done.job, status, g_campaign_interrupted.load());
-    r.wall_s = wall_s;
+  backend->run(jobs, [&](std::size_t i, const CampaignRunResult& r) {
+    const CampaignJob& job = jobs[i];
+    reported[i] = true;
     if (!r.completed && !r.aborted) ++crashed;
-    CampaignCellResult& cell = results[done.job.cell];
-    cell.runs[done.job.run] = r;
+    CampaignCellResult& cell = results[job.cell];
+    cell.runs[job.run] = r;
     ++finished;
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     const double eta = finished ? elapsed / static_cast<double>(finished) * static_cast<double>(jobs.size() - finished) : 0.0;
     if (r.completed) {
       std::printf("[%4zu/%zu] %s seed %lu: %s, %.2f s flown, goal %.2f m (wall %.1f s; cell %ld/%ld; eta %.0f s)\n",
                   finished, jobs.size(), campaignCellLabel(cell.cell).c_str(), r.seed, r.outcome.c_str(), r.flight_time_s,
-                  r.goal_distance_m, wall_s, cell.successes(), cell.completed(), eta);
+                  r.goal_distance_m, r.wall_s, cell.successes(), cell.completed(), eta);
     } else {
       std::printf("[%4zu/%zu] %s seed %lu: FAILED (%s); log in %s\n", finished, jobs.size(), campaignCellLabel(cell.cell).c_str(),
-                  r.seed, r.failure.c_str(), (done.job.dir / "run.log").string().c_str());
+                  r.seed, r.failure.c_str(), (job.dir / "run.log").string().c_str());
     }
     std::fflush(stdout);
-  }
+  });
 
   // Runs never started (interrupted campaign) are dropped from the table; jobs are
-  // seed-major, so within each cell those are the trailing ones.
+  // seed-major, so erasing from the last job back keeps every later index of a cell valid.
   const bool interrupted = g_campaign_interrupted.load();
-  for (std::size_t i = jobs.size(); i-- > next;) {
+  for (std::size_t i = jobs.size(); i-- > 0;) {
+    if (reported[i]) continue;
     auto& runs = results[jobs[i].cell].runs;
     runs.erase(runs.begin() + static_cast<std::ptrdiff_t>(jobs[i].run));
   }

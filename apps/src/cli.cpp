@@ -87,6 +87,29 @@ void checkSet(const std::string& kv) {
   }
 }
 
+/// A partition name or list (sbatch --partition): one word.
+std::string slurmWord(const std::string& flag, const std::string& v) {
+  if (v.empty() || v.find_first_of(" \t\n") != std::string::npos) {
+    throw ConfigError(flag + ": '" + v + "' is not a partition name (one word, e.g. batch or short,long)");
+  }
+  return v;
+}
+
+/// A time limit as sbatch --time takes it: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS.
+std::string slurmTime(const std::string& v) {
+  const auto dash = v.find('-');
+  const std::string clock = dash == std::string::npos ? v : v.substr(dash + 1);
+  const std::string days = dash == std::string::npos ? "" : v.substr(0, dash);
+  const auto parts = split(clock, ':');
+  bool ok = !clock.empty() && parts.size() <= 3 && days.find_first_not_of("0123456789") == std::string::npos &&
+            (dash == std::string::npos || !days.empty());
+  for (const auto& p : parts) ok = ok && !p.empty() && p.find_first_not_of("0123456789") == std::string::npos;
+  if (!ok) {
+    throw ConfigError("--slurm-time: '" + v + "' is not a time limit (allowed: HH:MM:SS, MM:SS, MM, D-HH, D-HH:MM, D-HH:MM:SS)");
+  }
+  return v;
+}
+
 [[noreturn]] void unknownFlag(const std::string& command, const std::string& flag) {
   throw ConfigError(command + ": unknown argument '" + flag + "' (see aerobat --help)");
 }
@@ -157,6 +180,8 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
 CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
   CampaignArgs r;
   ArgCursor c(args);
+  std::vector<std::string> given;        // flags --resume does not take
+  std::vector<std::string> slurm_flags;  // flags only the Slurm backend takes
   while (!c.done()) {
     const std::string& a = c.next();
     if (a == "--runs") {
@@ -179,10 +204,30 @@ CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
       checkSet(r.sets.back());
     } else if (a == "--jobs") {
       r.jobs = toLong(a, c.value(a), 1, 64);
+      r.jobs_given = true;
     } else if (a == "--out") {
       r.out_dir = outDir(c, a);
     } else if (a == "--seed") {
       r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, kMaxSeed));
+    } else if (a == "--backend") {
+      const std::string& v = c.value(a);
+      if (v != "local" && v != "slurm") throw ConfigError("--backend: '" + v + "' is not allowed (allowed: local, slurm)");
+      r.backend = v == "slurm" ? CampaignArgs::Backend::kSlurm : CampaignArgs::Backend::kLocal;
+      if (v == "local") given.push_back("--backend local");
+    } else if (a == "--slurm-partition") {
+      r.slurm_partition = slurmWord(a, c.value(a));
+      slurm_flags.push_back(a);
+    } else if (a == "--slurm-time") {
+      r.slurm_time = slurmTime(c.value(a));
+      slurm_flags.push_back(a);
+    } else if (a == "--slurm-arg") {
+      r.slurm_args.push_back(c.value(a));
+      if (r.slurm_args.back().empty()) throw ConfigError("--slurm-arg: empty argument");
+      slurm_flags.push_back(a);
+    } else if (a == "--resume") {
+      r.resume_dir = outDir(c, a);
+    } else if (a == "--rerun-missing") {
+      r.rerun_missing = true;
     } else if (!a.empty() && a[0] == '-') {
       unknownFlag("campaign", a);
     } else if (r.mission.empty()) {
@@ -190,6 +235,22 @@ CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
     } else {
       throw ConfigError("campaign: only one mission file may be given");
     }
+    if (a == "--runs" || a == "--vary" || a == "--set" || a == "--out" || a == "--seed") given.push_back(a);
+  }
+  if (r.rerun_missing && r.resume_dir.empty()) throw ConfigError("campaign: --rerun-missing needs --resume DIR");
+  if (!r.resume_dir.empty()) {
+    // Everything else is the campaign's, recorded in DIR when it was submitted.
+    if (!r.mission.empty()) given.push_back("a mission file");
+    if (!given.empty()) {
+      throw ConfigError("campaign --resume DIR: " + given.front() +
+                        " is not allowed (the campaign's mission and settings are those it was submitted with; "
+                        "allowed: --rerun-missing, --jobs, --slurm-partition, --slurm-time, --slurm-arg)");
+    }
+    r.backend = CampaignArgs::Backend::kSlurm;
+    return r;
+  }
+  if (!slurm_flags.empty() && r.backend != CampaignArgs::Backend::kSlurm) {
+    throw ConfigError("campaign: " + slurm_flags.front() + " needs --backend slurm");
   }
   if (r.mission.empty()) throw ConfigError("campaign: a mission file is required");
   if (r.runs == 0) throw ConfigError("campaign: --runs N is required");
@@ -302,6 +363,8 @@ usage:
               [--print-wiring[=text|mermaid]]
   aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
               [--jobs J] [--seed N] --out DIR
+              [--backend local|slurm] [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-arg ARG]...
+  aerobat campaign --resume DIR [--rerun-missing] [--slurm-time HH:MM:SS] ...
   aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json] [--trace FILE]
   aerobat render WORLD.yaml --pose x,y,z,yaw --out DIR [--set camera.key=value]...
   aerobat trim AIRFRAME.yaml --speed V
@@ -313,6 +376,9 @@ the start; summary.json, timing.csv, map.bt, report.svg at the end). A run stopp
 SIGTERM, SIGHUP or SIGQUIT writes its outputs and exits 128 + the signal (130, 143, 129, 131).
 `summarize DIR` rebuilds DIR/summary.json from a run that died before writing it (outcome
 `incomplete` unless its events say how it ended).
+`campaign --backend slurm` submits the runs as Slurm job arrays (one run per array task) and
+waits for them; `--resume DIR` collects such a campaign after its submitting process died, and
+`--rerun-missing` submits again the runs that left no result.
 `run --print-wiring` prints the mission's tasks and channels (who produces and who consumes
 each) and exits without flying; `=mermaid` prints the same graph as a Mermaid flowchart.
 )";

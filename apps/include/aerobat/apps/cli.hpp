@@ -3,6 +3,7 @@
 /// Command-line contract of the `aerobat` executable (DESIGN.md §5). Parsing only: every
 /// malformed argument throws core::ConfigError with a one-line message before anything runs.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,8 +44,16 @@ struct CampaignArgs {
   std::vector<std::pair<std::string, std::vector<std::string>>> varies;  ///< key -> values
   std::vector<std::string> sets;
   long jobs = 1;
+  bool jobs_given = false;  ///< --jobs was given (Slurm: at most J array tasks run at once)
   std::string out_dir;
   unsigned long seed = 1;  ///< seed of run i is seed + i
+  /// --backend: the runs as child processes here (a pool of --jobs), or as Slurm job arrays.
+  enum class Backend : std::uint8_t { kLocal, kSlurm } backend = Backend::kLocal;
+  std::string slurm_partition;          ///< --slurm-partition P (sbatch --partition); empty: the default
+  std::string slurm_time;               ///< --slurm-time T: each run's time limit (sbatch --time)
+  std::vector<std::string> slurm_args;  ///< --slurm-arg ARG: more sbatch arguments, in order
+  std::string resume_dir;               ///< --resume DIR: collect the Slurm campaign in DIR
+  bool rerun_missing = false;           ///< --rerun-missing (with --resume): submit the runs without outputs
 };
 
 struct MonitorArgs {
