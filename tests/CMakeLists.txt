@@ -43,6 +43,8 @@ add_subdirectory(mcap)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
   add_subdirectory(integration)
 endif()
+# `aerobat campaign --backend slurm` on a one-node Slurm cluster started for the test.
+add_subdirectory(cluster)
 
 if(AEROBAT_BUILD_BENCH)
   add_subdirectory(bench)

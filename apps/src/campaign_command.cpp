@@ -373,12 +373,13 @@ int campaignCommand(const CampaignArgs& given, const std::filesystem::path& exe)
 
   CampaignSignalGuard guard;
   std::vector<bool> reported(jobs.size(), false);
-  std::size_t finished = 0, crashed = 0;
+  std::size_t finished = 0, crashed = 0, aborted = 0;
   const Clock::time_point t0 = Clock::now();
   backend->run(jobs, [&](std::size_t i, const CampaignRunResult& r) {
     const CampaignJob& job = jobs[i];
     reported[i] = true;
     if (!r.completed && !r.aborted) ++crashed;
+    if (r.aborted) ++aborted;
     CampaignCellResult& cell = results[job.cell];
     cell.runs[job.run] = r;
     ++finished;
@@ -410,7 +411,9 @@ int campaignCommand(const CampaignArgs& given, const std::filesystem::path& exe)
               (out / "table.json").string().c_str());
   if (interrupted) std::printf("campaign interrupted: %zu of %zu runs finished\n", finished, jobs.size());
   if (crashed) std::printf("%zu run(s) did not complete (see their run.log)\n", crashed);
-  return interrupted || crashed ? 1 : 0;
+  // Locally a run is aborted only when the campaign is interrupted; on Slurm it may also be
+  // cancelled from outside (scancel): the campaign is not complete either way.
+  return interrupted || crashed || aborted ? 1 : 0;
 }
 
 }  // namespace aerobat::apps

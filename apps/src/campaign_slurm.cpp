@@ -262,6 +262,11 @@ class SlurmBackend final : public CampaignBackend {
     }
   }
 
+  /// Runs reported so far by how they ended, and those never started.
+  struct Tally {
+    std::size_t done = 0, failed = 0, aborted = 0, never = 0;
+  };
+
   /// Poll until every run has ended, reporting each; cancels the arrays when interrupted.
   void wait(const CampaignRunDone& done) {
     const auto tasks = latestTasks();
@@ -269,8 +274,7 @@ class SlurmBackend final : public CampaignBackend {
     for (std::size_t i = 0; i < jobs_->size(); ++i) {
       if (tasks[i]) outstanding.insert(i);
     }
-    std::map<std::size_t, Clock::time_point> awaiting_record;
-    std::size_t n_done = 0, n_failed = 0, n_aborted = 0, n_never = 0;
+    Tally tally;
     std::string last_status;
     bool cancelled = false, warned = false;
     Clock::time_point give_up{};
@@ -283,60 +287,39 @@ class SlurmBackend final : public CampaignBackend {
         if (!client_.cancel(arrayIds(), why)) std::printf("campaign: scancel failed: %s\n", why.c_str());
         std::fflush(stdout);
         cancelled = true;
-        give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                     std::chrono::duration<double>(static_cast<double>(config_.kill_wait_s) + kCancelGraceS));
+        give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                                     static_cast<double>(config_.kill_wait_s) + kCancelGraceS));
       }
-      auto states = client_.queue(arrayIds());
-      if (!states) {
+      // Past the grace a cancelled campaign stops waiting, even for a controller that does not answer.
+      const bool past_grace = cancelled && Clock::now() > give_up;
+      auto states = queueStates(tasks, outstanding);
+      if (!states && !past_grace) {
         if (!warned) std::printf("campaign: squeue did not answer; trying again\n");
         warned = true;
         sleepFor(interval_s);
         continue;
       }
-      // Tasks the controller forgot (past MinJobAge): their final state from accounting.
-      const bool forgotten = std::any_of(outstanding.begin(), outstanding.end(),
-                                         [&](std::size_t i) { return states->count(tasks[i]->key) == 0; });
-      if (config_.accounting && forgotten) {
-        for (const auto& [k, v] : client_.accounting(arrayIds())) states->emplace(k, v);
-      }
       std::size_t pending = 0, running = 0;
-      const bool past_grace = cancelled && Clock::now() > give_up;
       for (auto it = outstanding.begin(); it != outstanding.end();) {
-        const std::size_t i = *it;
-        SlurmTaskEvidence e;
-        const auto st = states->find(tasks[i]->key);
-        if (st != states->end()) e.state = st->second;
-        readSlurmTaskLog(tasks[i]->log, e);
-        SlurmTaskJudgement j = judgeSlurmTask(e, (*jobs_)[i].dir, cancelled);
-        if (j.verdict == SlurmTaskVerdict::kEnded && isFinalSlurmState(e.state) && e.state != "CANCELLED" &&
-            (!e.started || (!e.exit_code && e.stepd_note.empty()))) {
-          // Ended, but its log is not (yet) visible here.
-          const auto first = awaiting_record.emplace(i, Clock::now()).first->second;
-          if (std::chrono::duration<double>(Clock::now() - first).count() < kRecordGraceS) j.verdict = SlurmTaskVerdict::kRunning;
-        }
-        if (past_grace && (j.verdict == SlurmTaskVerdict::kRunning || j.verdict == SlurmTaskVerdict::kPending)) {
-          j.verdict = e.started ? SlurmTaskVerdict::kEnded : SlurmTaskVerdict::kNeverRan;
-          j.result = collectRunFolder((*jobs_)[i].dir, false, "cancelled; still running when the campaign stopped waiting");
-          j.result.aborted = true;
-        }
-        if (j.verdict == SlurmTaskVerdict::kPending) ++pending;
-        if (j.verdict == SlurmTaskVerdict::kRunning) ++running;
+        const SlurmTaskJudgement j = judge(*it, *tasks[*it], states ? *states : SlurmTaskStates{}, cancelled, past_grace);
         if (j.verdict == SlurmTaskVerdict::kPending || j.verdict == SlurmTaskVerdict::kRunning) {
+          ++(j.verdict == SlurmTaskVerdict::kPending ? pending : running);
           ++it;
           continue;
         }
         if (j.verdict == SlurmTaskVerdict::kEnded) {
-          j.result.seed = (*jobs_)[i].seed;
-          (j.result.aborted ? n_aborted : j.result.completed ? n_done : n_failed) += 1;
-          done(i, j.result);
+          CampaignRunResult r = j.result;
+          r.seed = (*jobs_)[*it].seed;
+          ++(r.aborted ? tally.aborted : r.completed ? tally.done : tally.failed);
+          done(*it, r);
         } else {
-          ++n_never;
+          ++tally.never;
         }
         it = outstanding.erase(it);
       }
       char status[200];
       std::snprintf(status, sizeof(status), "slurm: %zu pending, %zu running, %zu done, %zu failed, %zu aborted", pending,
-                    running, n_done, n_failed, n_aborted);
+                    running, tally.done, tally.failed, tally.aborted);
       if (status != last_status) {
         std::printf("%s\n", status);
         std::fflush(stdout);
@@ -347,11 +330,47 @@ class SlurmBackend final : public CampaignBackend {
       }
       if (!outstanding.empty()) sleepFor(interval_s);
     }
-    if (n_never > 0) {
+    if (tally.never > 0) {
       std::printf("campaign: %zu run(s) never started (cancelled while waiting); `aerobat campaign --resume %s "
                   "--rerun-missing` submits them\n",
-                  n_never, out_.string().c_str());
+                  tally.never, out_.string().c_str());
     }
+  }
+
+  /// squeue's states of the tasks, with accounting's for those the controller forgot (past
+  /// MinJobAge); std::nullopt when squeue did not answer.
+  std::optional<SlurmTaskStates> queueStates(const std::vector<std::optional<Task>>& tasks,
+                                             const std::set<std::size_t>& outstanding) const {
+    auto states = client_.queue(arrayIds());
+    if (!states || !config_.accounting) return states;
+    const bool forgotten = std::any_of(outstanding.begin(), outstanding.end(),
+                                       [&](std::size_t i) { return states->count(tasks[i]->key) == 0; });
+    if (forgotten) {
+      for (const auto& [k, v] : client_.accounting(arrayIds())) states->emplace(k, v);
+    }
+    return states;
+  }
+
+  /// How job `i` (its latest task `task`) stands.
+  SlurmTaskJudgement judge(std::size_t i, const Task& task, const SlurmTaskStates& states, bool cancelled,
+                           bool past_grace) {
+    SlurmTaskEvidence e;
+    if (const auto st = states.find(task.key); st != states.end()) e.state = st->second;
+    readSlurmTaskLog(task.log, e);
+    SlurmTaskJudgement j = judgeSlurmTask(e, (*jobs_)[i].dir, cancelled);
+    const bool unrecorded = !e.started || (!e.exit_code && e.stepd_note.empty());
+    if (j.verdict == SlurmTaskVerdict::kEnded && isFinalSlurmState(e.state) && e.state != "CANCELLED" && unrecorded) {
+      // Ended, but its log is not (yet) visible here.
+      const auto first = awaiting_record_.emplace(i, Clock::now()).first->second;
+      if (std::chrono::duration<double>(Clock::now() - first).count() < kRecordGraceS) j.verdict = SlurmTaskVerdict::kRunning;
+    }
+    const bool open = j.verdict == SlurmTaskVerdict::kRunning || j.verdict == SlurmTaskVerdict::kPending;
+    if (past_grace && (open || (e.state.empty() && unrecorded))) {
+      j.verdict = e.started ? SlurmTaskVerdict::kEnded : SlurmTaskVerdict::kNeverRan;
+      j.result = collectRunFolder((*jobs_)[i].dir, false, "cancelled; had not ended when the campaign stopped waiting");
+      j.result.aborted = true;
+    }
+    return j;
   }
 
   /// Sleep, waking early when the campaign is interrupted.
@@ -368,6 +387,7 @@ class SlurmBackend final : public CampaignBackend {
   SlurmClient client_;
   SlurmConfig config_;
   const std::vector<CampaignJob>* jobs_ = nullptr;
+  std::map<std::size_t, Clock::time_point> awaiting_record_;  ///< jobs ended without a visible end record, since
 };
 
 }  // namespace

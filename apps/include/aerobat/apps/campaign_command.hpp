@@ -79,8 +79,10 @@ struct CampaignCellResult {
 /// The whole command. `exe` is the `aerobat` executable the runs are started from. Validates
 /// the settings' folder names and the mission once per cell, and prepares `--out`
 /// (core::ConfigError before any run starts; an error in a `--vary` value says `--vary`).
-/// Returns 0 when every run completed whatever its outcome, 1 when a run crashed or the
-/// campaign was interrupted.
+/// The runs execute on the backend `--backend` names (campaign_backend.hpp); `--resume DIR`
+/// collects the Slurm campaign recorded in DIR instead (validated when it was submitted).
+/// Returns 0 when every run completed whatever its outcome, 1 when a run crashed or was
+/// aborted, or the campaign was interrupted.
 int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe);
 
 }  // namespace aerobat::apps
