@@ -356,6 +356,13 @@ class SlurmBackend final : public CampaignBackend {
                            bool past_grace) {
     SlurmTaskEvidence e;
     if (const auto st = states.find(task.key); st != states.end()) e.state = st->second;
+    // A queued or running task's log says nothing yet (and thousands of them cost a shared
+    // filesystem lookups): read it once Slurm says the task ended, or no longer knows it.
+    if (!e.state.empty() && !isFinalSlurmState(e.state) && !past_grace) {
+      SlurmTaskJudgement j;
+      j.verdict = isPendingSlurmState(e.state) ? SlurmTaskVerdict::kPending : SlurmTaskVerdict::kRunning;
+      return j;
+    }
     readSlurmTaskLog(task.log, e);
     SlurmTaskJudgement j = judgeSlurmTask(e, (*jobs_)[i].dir, cancelled);
     const bool unrecorded = !e.started || (!e.exit_code && e.stepd_note.empty());

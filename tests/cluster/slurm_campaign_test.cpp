@@ -87,7 +87,8 @@ TEST(SlurmCampaignFlights, TheTablesEqualTheLocalBackendsForTheSameGridAndSeeds)
                            "--set airframe=config/airframes/edge540.yaml";
   const auto local = aerobatInSourceDir(grid + " --jobs 2 --out " + (base / "local").string());
   ASSERT_EQ(local.code, 0) << local.out;
-  const auto slurm = aerobatInSourceDir(grid + " --backend slurm --out " + (base / "slurm").string());
+  const auto slurm = aerobatInSourceDir(grid + " --backend slurm --slurm-partition main --slurm-arg --cpus-per-task=1 --out " +
+                                        (base / "slurm").string());
   ASSERT_EQ(slurm.code, 0) << slurm.out;
 
   const std::string lj = readFile(base / "local" / "table.json"), sj = readFile(base / "slurm" / "table.json");
@@ -141,9 +142,11 @@ TEST(SlurmCampaignFlights, ResumeCollectsACampaignWhoseSubmittingProcessWasKille
 
 TEST(SlurmCampaignFlights, RerunMissingSubmitsOnlyTheRunsWithoutAResult) {
   const auto out = freshDir("slurm_rerun") / "c";
-  const auto first = test::runExe("campaign " + test::hallway() + " --runs 3 --set time_limit_s=2 --backend slurm --out " +
-                                  out.string());
+  const auto first = test::runExe("campaign " + test::hallway() + " --runs 3 --set time_limit_s=2 --backend slurm --jobs 1 "
+                                  "--out " + out.string());
   ASSERT_EQ(first.code, 0) << first.out;
+  EXPECT_NE(first.out.find("1 running at a time"), std::string::npos) << first.out;
+  EXPECT_EQ(first.out.find("2 running,"), std::string::npos) << "--jobs 1 throttles the array: " << first.out;
   std::filesystem::remove(out / "runs" / "seed_2" / "summary.json");
   const auto again = test::runExe("campaign --resume " + out.string() + " --rerun-missing");
   ASSERT_EQ(again.code, 0) << again.out;
