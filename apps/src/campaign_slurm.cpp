@@ -128,6 +128,7 @@ class SlurmBackend final : public CampaignBackend {
   SlurmBackend(const CampaignArgs& args, const std::vector<CampaignCell>& cells, const std::filesystem::path& exe)
       : args_(args), cells_(cells), resuming_(!args.resume_dir.empty()) {
     out_ = std::filesystem::absolute(args.out_dir).lexically_normal();
+    if (out_.filename().empty()) out_ = out_.parent_path();  // "DIR/"
     slurm_dir_ = out_ / "slurm";
     if (resuming_) {
       record_ = loadRecord(out_);
@@ -159,6 +160,10 @@ class SlurmBackend final : public CampaignBackend {
         makeCampaignRunDir(args_.out_dir, jobs[i].dir);
         to_submit.push_back(i);
       }
+      // Task logs an earlier campaign left in this folder (job ids repeat when a cluster is
+      // set up anew) must not pass for this campaign's.
+      std::error_code ec;
+      std::filesystem::remove_all(slurm_dir_ / "logs", ec);
     } else if (args_.rerun_missing) {
       to_submit = missingRuns();
       std::printf("campaign: %zu run(s) without a result to submit again\n", to_submit.size());
@@ -252,10 +257,13 @@ class SlurmBackend final : public CampaignBackend {
       s.script_and_args = {(slurm_dir_ / "run_task.sh").string(), (slurm_dir_ / list).string(), std::to_string(offset)};
       try {
         a.job_id = client_.submit(s);
-      } catch (const std::exception&) {
+      } catch (const std::exception& e) {
         // Arrays already submitted stay recorded (and running): --resume collects them.
         writeFileAtomically(slurm_dir_ / "campaign.json", recordText(record_));
-        throw;
+        if (record_.arrays.empty()) throw;
+        throw std::runtime_error(std::string(e.what()) + "; the job array(s) " + joinIds(arrayIds()) +
+                                 " submitted before keep running: `aerobat campaign --resume " + out_.string() +
+                                 " --rerun-missing` collects them and submits the rest");
       }
       record_.arrays.push_back(a);
       writeFileAtomically(slurm_dir_ / "campaign.json", recordText(record_));

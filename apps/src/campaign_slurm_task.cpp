@@ -72,7 +72,7 @@ void readSlurmTaskLog(const std::filesystem::path& log, SlurmTaskEvidence& e) {
       }
     } else if ((line.find("*** JOB") != std::string::npos && line.find("CANCELLED AT") != std::string::npos) ||
                line.find("oom-kill") != std::string::npos) {
-      e.stepd_note = line.substr(line.find_first_not_of(" ") == std::string::npos ? 0 : line.find_first_not_of(" "));
+      e.stepd_note = line;
     }
   }
 }
