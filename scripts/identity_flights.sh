@@ -9,7 +9,9 @@
 # injected overrun, and every shipped world. `compare` checks trajectory.csv and map.bt of each
 # flight byte for byte, events.jsonl without its measured `exec_ms` values and plans.csv
 # without its wall-time columns (both are the machine's timing, not the flight's behaviour);
-# it lists every flight that differs and exits non-zero if any does.
+# it lists every flight that differs and exits non-zero if any does. The CSV files are compared
+# on the columns of DIR_A's header, by name, so a set flown before columns were added still
+# compares with one flown after (outputs are extended, never renamed).
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -60,10 +62,24 @@ fly_one() {
   fi
 }
 
+# The columns of CSV file $2 named in the header of CSV file $1 (in $1's order), without the
+# wall-time columns (*_ms: measured) when $3 is "drop_ms". A missing column is an error
+# ("MISSING"). Fields may be quoted but hold no commas (plans.csv escapes them).
+project_columns() {
+  awk -F, -v ref="$1" -v drop_ms="${3:-}" '
+    BEGIN { if ((getline h < ref) > 0) { n = split(h, want, ",") } }
+    FNR == 1 { for (i = 1; i <= NF; i++) col[$i] = i }
+    { line = ""
+      for (j = 1; j <= n; j++) {
+        if (drop_ms == "drop_ms" && want[j] ~ /_ms$/) continue
+        line = line ((want[j] in col) ? $(col[want[j]]) : "MISSING") ","
+      }
+      print line }' "$2"
+}
+
 # plans.csv without the wall-time columns (solve_ms, cycle_ms, rrt_ms): those are measured.
 plans_without_times() {
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i ~ /_ms$/) drop[i] = 1 }
-           { line = ""; for (i = 1; i <= NF; i++) if (!(i in drop)) line = line $i ","; print line }' "$1"
+  project_columns "$1" "$2" drop_ms
 }
 
 # events.jsonl with the measured execution time of deadline events blanked.
@@ -89,20 +105,22 @@ case "${1:-}" in
     differ=0
     for spec in "${FLIGHTS[@]}"; do
       name="${spec%%|*}"
-      for f in trajectory.csv map.bt; do
-        if [ -e "$a/$name/$f" ] || [ -e "$b/$name/$f" ]; then
-          if ! cmp -s "$a/$name/$f" "$b/$name/$f"; then
-            echo "DIFFERS: $name/$f"
-            differ=1
-          fi
-        fi
-      done
+      if ! cmp -s "$a/$name/map.bt" "$b/$name/map.bt"; then
+        echo "DIFFERS: $name/map.bt"
+        differ=1
+      fi
+      if ! cmp -s <(project_columns "$a/$name/trajectory.csv" "$a/$name/trajectory.csv") \
+                  <(project_columns "$a/$name/trajectory.csv" "$b/$name/trajectory.csv"); then
+        echo "DIFFERS: $name/trajectory.csv"
+        differ=1
+      fi
       if ! cmp -s <(events_without_times "$a/$name/events.jsonl") <(events_without_times "$b/$name/events.jsonl"); then
         echo "DIFFERS: $name/events.jsonl (without exec_ms)"
         differ=1
       fi
       if [ -e "$a/$name/plans.csv" ] || [ -e "$b/$name/plans.csv" ]; then
-        if ! cmp -s <(plans_without_times "$a/$name/plans.csv") <(plans_without_times "$b/$name/plans.csv"); then
+        if ! cmp -s <(plans_without_times "$a/$name/plans.csv" "$a/$name/plans.csv") \
+                    <(plans_without_times "$a/$name/plans.csv" "$b/$name/plans.csv"); then
           echo "DIFFERS: $name/plans.csv (without wall times)"
           differ=1
         fi

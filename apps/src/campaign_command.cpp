@@ -260,6 +260,10 @@ CampaignRunResult readRunSummary(const std::filesystem::path& summary_json) {
     const YAML::Node est = requireField(root, "estimation", summary_json);
     r.position_rmse_m = numberOr(est["position_rmse_m"], 0.0);
     r.final_position_error_m = numberOr(est["final_position_error_m"], 0.0);
+    if (const YAML::Node perception = root["perception"]) {
+      r.visibility_mean = numberOr(perception["visibility_mean"], 0.0);
+      r.features_tracked_mean = numberOr(perception["features_tracked_mean"], 0.0);
+    }
     const YAML::Node planner = requireField(root, "planner", summary_json);
     r.solves = planner["solves"] ? planner["solves"].as<long long>() : 0;
     r.feasible = planner["feasible"] ? planner["feasible"].as<long long>() : 0;

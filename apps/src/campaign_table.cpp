@@ -35,6 +35,8 @@ struct CellFigures {
   double median_goal_distance_m = 0.0;
   double mean_rmse_m = 0.0;
   double mean_final_error_m = 0.0;
+  double mean_visibility = 0.0;        ///< per camera frame, completed runs
+  double mean_features_tracked = 0.0;
   double feasible_ratio = 0.0;
   long long planning_misses = 0, control_misses = 0;
   double mean_wall_s = 0.0;
@@ -43,7 +45,7 @@ struct CellFigures {
 
 CellFigures figuresOf(const CampaignCellResult& c) {
   CellFigures f;
-  std::vector<double> flight, goal, rmse, final_err, wall;
+  std::vector<double> flight, goal, rmse, final_err, wall, visibility, tracked;
   long long solves = 0, feasible = 0;
   double sim_s = 0.0, wall_s = 0.0;
   for (const auto& r : c.runs) {
@@ -66,6 +68,8 @@ CellFigures figuresOf(const CampaignCellResult& c) {
     goal.push_back(r.goal_distance_m);
     rmse.push_back(r.position_rmse_m);
     final_err.push_back(r.final_position_error_m);
+    visibility.push_back(r.visibility_mean);
+    tracked.push_back(r.features_tracked_mean);
     wall.push_back(r.wall_s);
     solves += r.solves;
     feasible += r.feasible;
@@ -78,6 +82,8 @@ CellFigures figuresOf(const CampaignCellResult& c) {
   f.median_goal_distance_m = median(goal);
   f.mean_rmse_m = mean(rmse);
   f.mean_final_error_m = mean(final_err);
+  f.mean_visibility = mean(visibility);
+  f.mean_features_tracked = mean(tracked);
   f.feasible_ratio = solves ? static_cast<double>(feasible) / static_cast<double>(solves) : 0.0;
   f.mean_wall_s = mean(wall);
   f.speedup = wall_s > 0.0 ? sim_s / wall_s : 0.0;
@@ -179,8 +185,8 @@ std::string campaignTableMarkdown(const CampaignArgs& args, const std::vector<Ca
   md += "\n## Per setting\n\n";
   md += "| setting | successes | reached | collided | timeout | aborted | crashed | flight time (s, successes) "
         "| goal distance p50 (m) | position RMSE (m) | final error (m) | feasible solves | planning misses "
-        "| control misses | wall per run (s) | × real time | failed seeds | aborted seeds |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| control misses | wall per run (s) | × real time | failed seeds | aborted seeds | visibility | features tracked |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : cells) {
     const CellFigures f = figuresOf(c);
     auto count = [&f](const char* o) {
@@ -193,7 +199,8 @@ std::string campaignTableMarkdown(const CampaignArgs& args, const std::vector<Ca
           fmt("%.3f", f.mean_rmse_m) + " | " + fmt("%.3f", f.mean_final_error_m) + " | " +
           fmt("%.0f%%", 100.0 * f.feasible_ratio) + " | " + std::to_string(f.planning_misses) + " | " +
           std::to_string(f.control_misses) + " | " + fmt("%.1f", f.mean_wall_s) + " | " + fmt("%.1f", f.speedup) +
-          " | " + seedList(f.failed_seeds) + " | " + seedList(f.aborted_seeds) + " |\n";
+          " | " + seedList(f.failed_seeds) + " | " + seedList(f.aborted_seeds) + " | " + fmt("%.1f", f.mean_visibility) +
+          " | " + fmt("%.1f", f.mean_features_tracked) + " |\n";
   }
   return md;
 }
@@ -239,6 +246,8 @@ std::string campaignTableJson(const CampaignArgs& args, const std::vector<Campai
         .field("median_goal_distance_m", f.median_goal_distance_m)
         .field("mean_position_rmse_m", f.mean_rmse_m)
         .field("mean_final_position_error_m", f.mean_final_error_m)
+        .field("mean_visibility", f.mean_visibility)
+        .field("mean_features_tracked", f.mean_features_tracked)
         .field("planner_feasible_ratio", f.feasible_ratio)
         .field("planning_deadline_misses", f.planning_misses)
         .field("control_deadline_misses", f.control_misses)
@@ -257,6 +266,8 @@ std::string campaignTableJson(const CampaignArgs& args, const std::vector<Campai
             .field("min_clearance_m", r.min_clearance_m)
             .field("position_rmse_m", r.position_rmse_m)
             .field("final_position_error_m", r.final_position_error_m)
+            .field("visibility_mean", r.visibility_mean)
+            .field("features_tracked_mean", r.features_tracked_mean)
             .field("solves", r.solves)
             .field("feasible", r.feasible)
             .field("solve_p50_ms", r.solve_p50_ms)

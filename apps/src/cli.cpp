@@ -127,6 +127,9 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
       r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, kMaxSeed));
     } else if (a == "--out") {
       r.out_dir = outDir(c, a);
+    } else if (a == "--record-problems") {
+      r.record_problems = c.value(a);
+      if (r.record_problems.empty()) throw ConfigError(a + ": empty file name");
     } else if (a == "--set") {
       r.sets.push_back(c.value(a));
       checkSet(r.sets.back());
@@ -299,7 +302,7 @@ const char* usageText() {
 usage:
   aerobat run [MISSION.yaml] [--clock realtime|lockstep] [--seed N] [--out DIR]
               [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--no-dds] [--quiet]
-              [--print-wiring[=text|mermaid]]
+              [--record-problems FILE] [--print-wiring[=text|mermaid]]
   aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
               [--jobs J] [--seed N] --out DIR
   aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json] [--trace FILE]
@@ -313,6 +316,8 @@ the start; summary.json, timing.csv, map.bt, report.svg at the end). A run stopp
 SIGTERM, SIGHUP or SIGQUIT writes its outputs and exits 128 + the signal (130, 143, 129, 131).
 `summarize DIR` rebuilds DIR/summary.json from a run that died before writing it (outcome
 `incomplete` unless its events say how it ended).
+`run --record-problems FILE` writes every planning problem of the flight (JSON Lines) for
+replay by tests and benchmarks.
 `run --print-wiring` prints the mission's tasks and channels (who produces and who consumes
 each) and exits without flying; `=mermaid` prints the same graph as a Mermaid flowchart.
 )";

@@ -4,11 +4,12 @@
 
 #include "aerobat/estimation/imu_dead_reckoning.hpp"
 #include "aerobat/estimation/s_ukf_lg.hpp"
+#include "aerobat/estimation/stereo_camera_model.hpp"
 
 namespace aerobat::apps {
 
 EstimationTask::EstimationTask(const middleware::TaskConfig& config, const Options& options, Ports ports)
-    : middleware::Task(config), ports_(std::move(ports)) {
+    : middleware::Task(config), ports_(std::move(ports)), o_(options), window_(options.feature_window_s) {
   if (options.estimator == core::EstimatorKind::kImu) estimator_ = std::make_unique<estimation::ImuDeadReckoning>();
   if (options.estimator == core::EstimatorKind::kUkf) estimator_ = std::make_unique<estimation::SUkfLg>(options.ukf);
 }
@@ -24,13 +25,29 @@ void EstimationTask::feedSensors(core::TimeNs t_release_ns) {
       estimator_->addImu(*s);
       ports_.imu.pop();
     } else {
-      if (*f) estimator_->addFrame(**f);
+      if (*f) {
+        estimator_->addFrame(**f);
+        if (const estimation::FeatureFrame* ff = estimator_->lastFeatures()) {
+          onFrame(*ff, estimator_->stateAt(ff->header.t_sample_ns));
+        }
+      }
       ports_.frames.pop();
     }
     if (estimator_->status().health == estimation::EstimatorHealth::kDiverged) {
       handleDivergence(t_release_ns);
     }
   }
+}
+
+void EstimationTask::onFrame(const estimation::FeatureFrame& frame, const estimation::NavState& at_frame) {
+  features_tracked_ = static_cast<int>(frame.features.size());
+  visibility_ = estimation::frameVisibility(frame, o_.theta_max_rad);
+  ++frames_;
+  visibility_sum_ += visibility_;
+  features_sum_ += features_tracked_;
+  if (!ports_.features.connected()) return;
+  window_.add(frame, estimation::StereoCameraModel::leftCamera(at_frame.R_BtoW, at_frame.p_W));
+  new_features_ = true;
 }
 
 void EstimationTask::handleDivergence(core::TimeNs t_release_ns) {
@@ -59,6 +76,12 @@ void EstimationTask::step(core::TimeNs t_release_ns) {
     pending_.header.t_sample_ns = t.header.t_sample_ns;
     ports_.imu.drain();  // the pass-through uses no sensor
     ports_.frames.drain();
+    // The landmark camera's frames, seen from the true state.
+    const estimation::NavState nav = estimation::navStateFrom(t.x, t.header.t_sample_ns);
+    for (FeatureFramePtr* f = ports_.landmarks.front(); f != nullptr; f = ports_.landmarks.front()) {
+      if (*f) onFrame(**f, nav);
+      ports_.landmarks.pop();
+    }
   } else {
     if (!initialised_) {
       // Like the thesis, the filter starts from the known initial state.
@@ -66,12 +89,31 @@ void EstimationTask::step(core::TimeNs t_release_ns) {
       initialised_ = true;
     }
     feedSensors(t_release_ns);
+    // The landmark camera's frames (estimators without a front end), seen from the estimate.
+    for (FeatureFramePtr* f = ports_.landmarks.front(); f != nullptr; f = ports_.landmarks.front()) {
+      if (*f) onFrame(**f, estimator_->stateAt((*f)->header.t_sample_ns));
+      ports_.landmarks.pop();
+    }
     // Propagated to the release (held past the newest sample if the sim's is not in yet).
     const estimation::NavState nav = estimator_->stateAt(t_release_ns);
     pending_.x = t.x;  // actuator entries: servo feedback
     estimation::writeNavState(nav, pending_.x);
     pending_.cov_diag = nav.cov_diag;
+    pending_.cov_attitude = nav.cov_attitude;
+    pending_.cov_position = nav.cov_position;
     pending_.header.t_sample_ns = nav.t_ns;
+  }
+  pending_.features_tracked = features_tracked_;
+  pending_.visibility = visibility_;
+  pending_.frames = frames_;
+  pending_.visibility_sum = visibility_sum_;
+  pending_.features_sum = features_sum_;
+  if (new_features_) {
+    auto msg = std::make_shared<FeatureMapMsg>();
+    msg->header = {t_release_ns, 0, frames_};
+    msg->p_W = window_.recent(t_release_ns, static_cast<std::size_t>(o_.max_features));
+    pending_features_ = std::move(msg);
+    new_features_ = false;
   }
   pending_.valid = pending_.x.allFinite();
   pending_.header.seq = ++seq_;
@@ -86,6 +128,11 @@ void EstimationTask::commit(core::TimeNs t_visible_ns) {
   ports_.to_mapping.write(pending_);
   (void)ports_.log.tryPush(pending_);
   have_pending_ = false;
+  if (pending_features_) {
+    pending_features_->header.t_publish_ns = t_visible_ns;
+    ports_.features.write(FeatureMapPtr(std::move(pending_features_)));
+    pending_features_.reset();
+  }
 }
 
 }  // namespace aerobat::apps

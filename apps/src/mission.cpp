@@ -153,6 +153,15 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
     start.fail("speed", "no level-flight trim at " + std::to_string(m.start.speed_mps) + " m/s for airframe '" +
                             m.airframe.name + "': " + m.trim.message);
   }
+  // The visibility cost's features come from S-UKF-LG's front end, or else from the landmark
+  // camera: without S-UKF-LG the world must have landmarks.
+  if (m.nmpc.transcription.visibility.enabled && m.estimator != core::EstimatorKind::kUkf &&
+      m.world->landmarks().empty()) {
+    const ConfigNode planner = root.child("planner");
+    planner.fail(planner.has("visibility_cost") ? "visibility_cost" : "visibility",
+                 "the visibility cost needs features: with estimator " + std::string(core::name(m.estimator)) +
+                     " they are the world's landmarks, and " + m.world_path.string() + " has none (use estimator: ukf)");
+  }
   auto inside = [&](const Eigen::Vector3d& p) {
     return !m.world->collides(p, m.airframe.collision_radius_m);
   };
@@ -176,6 +185,7 @@ std::string Mission::describe() const {
      << "), path reuse " << (nmpc.reuse_rrt_path ? "on" : "off") << ", transcription " << nmpc.transcription.max_iterations
      << " iterations, " << (nmpc.transcription.warm_start ? "warm" : "cold") << " starts, known space "
      << (nmpc.known_space ? "on" : "off") << "\n";
+  os << "  " << nmpc.transcription.visibility.describe();
   if (map == core::MapMode::kObserved) {
     std::istringstream lines(mapping.describe() + nmpc.frontier.describe());
     for (std::string line; std::getline(lines, line);) os << "  " << line << "\n";

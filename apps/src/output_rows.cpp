@@ -20,7 +20,8 @@ void writeTrajectoryHeader(std::ostream& f) {
   // estimator keeps no covariance (truth, imu).
   static const char* kSigma[] = {"att_x", "att_y", "att_z", "vel_x", "vel_y", "vel_z", "pos_x", "pos_y", "pos_z"};
   for (const char* n : kSigma) f << ",est_sd_" << n;
-  f << ",est_pos_err_m,u_a,u_e,u_r,u_t\n";
+  // The newest camera frame's perception figures (EstimateMsg): Σσ and tracked features.
+  f << ",est_pos_err_m,u_a,u_e,u_r,u_t,visibility,features_tracked\n";
 }
 
 void writeTrajectoryRow(std::ostream& f, const TruthSample& t, const EstimateMsg* est) {
@@ -46,12 +47,18 @@ void writeTrajectoryRow(std::ostream& f, const TruthSample& t, const EstimateMsg
     f << ",";
   }
   for (int i = 0; i < core::kInputDim; ++i) f << "," << t.u_applied[i];
+  if (est) {
+    f << "," << est->visibility << "," << est->features_tracked;
+  } else {
+    f << ",,";
+  }
   f << "\n";
 }
 
 void writePlansHeader(std::ostream& f) {
   f << "t,seq,feasible,start_x,start_y,start_z,horizon_rule,horizon_x,horizon_y,horizon_z,horizon_speed_mps,"
-       "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure,seed\n";
+       "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure,seed,"
+       "features,visibility_first_feasible,visibility,visibility_iterations\n";
 }
 
 void writePlanRow(std::ostream& f, const PlanRecord& pr) {
@@ -61,7 +68,8 @@ void writePlanRow(std::ostream& f, const PlanRecord& pr) {
     << pr.horizon_W.x() << "," << pr.horizon_W.y() << "," << pr.horizon_W.z() << "," << pr.horizon_speed_mps << ","
     << (pr.rrt_reused ? 1 : 0) << "," << pr.rrt_ms << "," << pr.solve_ms << "," << pr.cycle_ms << ","
     << pr.iterations << "," << pr.max_defect << "," << pr.max_obstacle_violation_m << "," << failure << ","
-    << pr.seed << "\n";
+    << pr.seed << "," << pr.features << "," << pr.visibility_first_feasible << "," << pr.visibility << ","
+    << pr.visibility_iterations << "\n";
 }
 
 void writeEventLine(std::ostream& f, const core::Event& e) {

@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "aerobat/apps/problem_log.hpp"
 #include "aerobat/mapping/prediction_poses.hpp"
 #include "aerobat/planning/known_space.hpp"
 
@@ -43,6 +44,10 @@ std::shared_ptr<PlanRecord> PlanningTask::record(const planning::PlanResult& res
   rec->iterations = result.transcription.iterations;
   if (result.transcription.al_rounds > 0) rec->seed = result.transcription.warm_started ? "warm" : "cold";
   rec->failure = result.failure;
+  rec->features = result.transcription.features;
+  rec->visibility_first_feasible = result.transcription.visibility_first_feasible;
+  rec->visibility = result.transcription.visibility;
+  rec->visibility_iterations = result.transcription.visibility_iterations;
   rec->rrt_path = result.rrt_path;
   rec->smoothed_path = result.smoothed_samples;
   if (result.feasible) rec->trajectory = result.trajectory;
@@ -76,6 +81,10 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
                                                   o_.nmpc.known_space_footprint_m));
     req.known_field = &*known_field;
   }
+  if (ports_.features.connected()) {
+    const auto f = ports_.features.read();
+    if (f.generation > 0 && f.value) req.features = {f.value, &f.value->p_W};  // aliases the message
+  }
   req.budget_clock = o_.budget_clock;
   req.timing_clock = &timing_clock_;
   req.previous = last_.get();
@@ -86,6 +95,27 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
 
   auto result = std::make_unique<planning::PlanResult>(planner_.plan(req));
   pending_record_ = record(*result, est.value);
+  if (o_.record_problems && result->transcription.al_rounds > 0) {
+    auto rp = std::make_shared<RecordedProblem>();
+    rp->seq = result->seq;
+    rp->t_plan_ns = t_release_ns;
+    rp->problem = result->problem;
+    if (known_field) {
+      rp->grid = {map_, &map_->grid()};  // aliases the snapshot
+      rp->unknown = mapping::UnknownPolicy::kOccupied;
+      rp->known_space = true;
+      rp->footprint_p_W = est.value.x.segment<2>(core::sx::kPos);
+      rp->footprint_m = o_.nmpc.known_space_footprint_m;
+    } else {
+      rp->grid = {planning_map, &planning_map->grid()};
+      rp->unknown = planning_map->distanceField().unknownPolicy();
+    }
+    if (result->transcription.warm_started && last_) rp->warm_start = last_->trajectory;
+    rp->feasible = result->trajectory.feasible;
+    rp->iterations = result->transcription.iterations;
+    rp->visibility = result->transcription.visibility;
+    pending_record_->problem = std::move(rp);
+  }
   if (result->feasible) {
     tracked_ = result->trajectory;
     pending_policy_ = std::make_shared<const control::TvlqrPolicy>(result->policy);

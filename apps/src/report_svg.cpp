@@ -155,6 +155,26 @@ void drawErrorPlot(std::ostringstream& os, const ReportData& d, double left, dou
      << (with_sigma ? "  <tspan fill=\"#555555\">- - 3 sqrt(trace P_pos)</tspan>" : "  (no covariance)") << "</text>\n";
 }
 
+/// Σσ of each camera frame's tracked features over time (thesis Fig. 5.12).
+void drawVisibilityPlot(std::ostringstream& os, const ReportData& d, double left, double top, double width,
+                        double height) {
+  const auto& v = d.visibility;
+  os << "<text x=\"" << fmt(left) << "\" y=\"" << fmt(top - 8)
+     << "\" font-size=\"13\" font-weight=\"bold\">Visibility of the tracked features (sum of sigma per frame)</text>\n";
+  os << "<rect x=\"" << fmt(left) << "\" y=\"" << fmt(top) << "\" width=\"" << fmt(width) << "\" height=\""
+     << fmt(height) << "\" fill=\"#f4f4f4\"/>\n";
+  const double t_max = std::max(v.back().first, 1e-3);
+  double v_max = 1.0;
+  for (const auto& p : v) v_max = std::max(v_max, p.second);
+  os << "<polyline fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"1.5\" points=\"";
+  for (const auto& p : v) {
+    os << fmt(left + p.first / t_max * width, 1) << "," << fmt(top + height - p.second / v_max * height, 1) << " ";
+  }
+  os << "\"/>\n<text x=\"" << fmt(left + 4) << "\" y=\"" << fmt(top + 12) << "\" font-size=\"9\">" << fmt(v_max, 1)
+     << "</text><text x=\"" << fmt(left + width - 40) << "\" y=\"" << fmt(top + height + 12) << "\" font-size=\"9\">"
+     << fmt(t_max, 1) << " s</text>\n";
+}
+
 }  // namespace
 
 std::string renderReportSvg(const ReportData& d) {
@@ -173,7 +193,8 @@ std::string renderReportSvg(const ReportData& d) {
   const double timings_h = 54.0 * static_cast<double>(d.tasks.size()) + 40;
   const double width = side_left + side_w + 20;
   const double error_top = f.top + 130 + timings_h + 30, error_h = 110;
-  const double height = std::max(f.top + map_h + 30, error_top + error_h + 24);
+  const double vis_top = error_top + error_h + 40, vis_h = d.visibility.empty() ? 0.0 : 110.0;
+  const double height = std::max(f.top + map_h + 30, (d.visibility.empty() ? error_top + error_h : vis_top + vis_h) + 24);
 
   std::ostringstream os;
   os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(width, 0) << "\" height=\"" << fmt(height, 0)
@@ -218,6 +239,7 @@ std::string renderReportSvg(const ReportData& d) {
   drawLegend(os, side_left, f.top + 4);
   drawTimings(os, d.tasks, side_left, f.top + 130, side_w);
   drawErrorPlot(os, d, side_left, error_top, side_w, error_h);
+  if (!d.visibility.empty()) drawVisibilityPlot(os, d, side_left, vis_top, side_w, vis_h);
   os << "</svg>\n";
   return os.str();
 }

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "aerobat/apps/flight_recorder.hpp"
+#include "aerobat/apps/problem_log.hpp"
 #include "aerobat/apps/run_header.hpp"
 #include "aerobat/apps/stack.hpp"
 #include "aerobat/apps/text_files_sink.hpp"
@@ -126,7 +127,8 @@ RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* lo
                                    .dds = std::move(dds),
                                    .quiet = args.quiet,
                                    .planning_budget = planning_budget,
-                                   .recorder = recorder});
+                                   .recorder = recorder,
+                                   .record_problems = !args.record_problems.empty()});
   TelemetryTask& telemetry = *stack->telemetry;
   if (dds_failed) {
     core::Event e;
@@ -230,10 +232,19 @@ int runCommand(const RunArgs& args) {
   }
   // The flight recorder writes run.json now and the streamed files while the run flies.
   std::unique_ptr<FlightRecorder> recorder;
-  if (!args.out_dir.empty()) {
-    writeRunHeader(args.out_dir, runHeaderOf(mission, args));
+  if (!args.out_dir.empty() || !args.record_problems.empty()) {
     std::vector<std::unique_ptr<RecordSink>> sinks;
-    sinks.push_back(std::make_unique<TextFilesSink>(args.out_dir));
+    if (!args.out_dir.empty()) {
+      writeRunHeader(args.out_dir, runHeaderOf(mission, args));
+      sinks.push_back(std::make_unique<TextFilesSink>(args.out_dir));
+    }
+    if (!args.record_problems.empty()) {
+      try {
+        sinks.push_back(std::make_unique<ProblemLogSink>(args.record_problems, args.mission, args.sets, mission.seed));
+      } catch (const std::exception& e) {
+        throw core::ConfigError(std::string("--record-problems: ") + e.what());
+      }
+    }
     recorder = std::make_unique<FlightRecorder>(std::move(sinks));
   }
   FlightLog log;
@@ -246,7 +257,7 @@ int runCommand(const RunArgs& args) {
       failures = e.what();
     }
     try {
-      writeRunOutputs(args.out_dir, mission, log, s);
+      if (!args.out_dir.empty()) writeRunOutputs(args.out_dir, mission, log, s);
     } catch (const std::exception& e) {
       failures += (failures.empty() ? "" : "; ") + std::string(e.what());
     }

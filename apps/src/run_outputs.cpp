@@ -12,6 +12,7 @@
 #include "aerobat/apps/json_writer.hpp"
 #include "aerobat/apps/report_svg.hpp"
 #include "aerobat/core/config.hpp"
+#include "aerobat/core/rotation.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/octree_binary.hpp"
 
@@ -136,6 +137,12 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
     }
     d.estimator = std::string(core::name(mission.estimator));
   }
+  std::uint64_t frames = 0;
+  for (const auto& e : log.estimates) {
+    if (e.frames == frames) continue;
+    frames = e.frames;
+    d.visibility.emplace_back(core::nsToSeconds(e.header.t_sample_ns), e.visibility);
+  }
   const std::size_t keep = 12;  // the last few plans' paths, so the picture stays legible
   for (std::size_t i = 0; i < log.plans.size(); ++i) {
     const auto& pr = *log.plans[i];
@@ -193,15 +200,43 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
 }  // namespace
 
 void summariseLog(const FlightLog& log, RunSummary& s) {
-  double sq = 0.0;
-  std::size_t n = 0;
+  double sq = 0.0, err_sum = 0.0, trace_sum = 0.0, nees_p = 0.0, nees_a = 0.0;
+  std::size_t n = 0, n_cov = 0;
   for (const auto& e : log.estimates) {
     if (const TruthSample* t = truthAt(log.truth, e.header.t_sample_ns)) {
-      sq += (e.x.head<3>() - t->x.head<3>()).squaredNorm();
+      const Eigen::Vector3d dp = t->x.head<3>() - e.x.head<3>();
+      sq += dp.squaredNorm();
+      err_sum += dp.norm();
       ++n;
+      trace_sum += e.cov_position.trace();
+      // NEES from the full blocks; the attitude error is the world-frame rotation error
+      // R_true = exp(δθ) R_est (the NavState convention).
+      const Eigen::LDLT<Eigen::Matrix3d> Pp(e.cov_position), Pa(e.cov_attitude);
+      if (e.cov_position.trace() > 0.0 && Pp.info() == Eigen::Success && Pp.isPositive() &&
+          e.cov_attitude.trace() > 0.0 && Pa.info() == Eigen::Success && Pa.isPositive()) {
+        const Eigen::Matrix3d R_true = core::eulerToRotation<double>(Eigen::Vector3d(t->x.segment<3>(core::sx::kEuler)));
+        const Eigen::Matrix3d R_est = core::eulerToRotation<double>(Eigen::Vector3d(e.x.segment<3>(core::sx::kEuler)));
+        const Eigen::Vector3d da = core::so3::log<double>(Eigen::Matrix3d(R_true * R_est.transpose()));
+        nees_p += dp.dot(Pp.solve(dp)) / 3.0;
+        nees_a += da.dot(Pa.solve(da)) / 3.0;
+        ++n_cov;
+      }
     }
   }
   s.position_rmse_m = n ? std::sqrt(sq / static_cast<double>(n)) : 0.0;
+  s.position_error_mean_m = n ? err_sum / static_cast<double>(n) : 0.0;
+  s.position_cov_trace_mean_m2 = n ? trace_sum / static_cast<double>(n) : 0.0;
+  s.nees_position_per_dof = n_cov ? nees_p / static_cast<double>(n_cov) : 0.0;
+  s.nees_attitude_per_dof = n_cov ? nees_a / static_cast<double>(n_cov) : 0.0;
+  if (!log.estimates.empty()) {
+    const EstimateMsg& last = log.estimates.back();
+    s.position_cov_trace_final_m2 = last.cov_position.trace();
+    s.perception_frames = last.frames;
+    if (last.frames > 0) {
+      s.visibility_mean = last.visibility_sum / static_cast<double>(last.frames);
+      s.features_tracked_mean = last.features_sum / static_cast<double>(last.frames);
+    }
+  }
   if (!log.estimates.empty() && !log.truth.empty()) {
     const auto& e = log.estimates.back();
     if (const TruthSample* t = truthAt(log.truth, e.header.t_sample_ns)) {
@@ -209,12 +244,17 @@ void summariseLog(const FlightLog& log, RunSummary& s) {
     }
   }
   std::vector<double> solve, cycle;
+  double plan_vis = 0.0;
   for (const auto& p : log.plans) {
     ++s.solves;
-    if (p->feasible) ++s.feasible;
+    if (p->feasible) {
+      ++s.feasible;
+      plan_vis += p->visibility;
+    }
     solve.push_back(p->solve_ms);
     cycle.push_back(p->cycle_ms);
   }
+  s.plan_visibility_mean = s.feasible > 0 ? plan_vis / static_cast<double>(s.feasible) : 0.0;
   s.solve_p50_ms = percentile(solve, 0.5);
   s.solve_p99_ms = percentile(solve, 0.99);
   s.cycle_p99_ms = percentile(cycle, 0.99);
@@ -239,6 +279,17 @@ std::string summaryJson(const RunSummary& s) {
       .field("final_position_error_m", s.final_position_error_m)
       .field("divergences", static_cast<unsigned long long>(s.divergences))
       .field("frames_dropped", static_cast<unsigned long long>(s.frames_dropped))
+      .field("position_error_mean_m", s.position_error_mean_m)
+      .field("position_cov_trace_mean_m2", s.position_cov_trace_mean_m2)
+      .field("position_cov_trace_final_m2", s.position_cov_trace_final_m2)
+      .field("nees_position_per_dof", s.nees_position_per_dof)
+      .field("nees_attitude_per_dof", s.nees_attitude_per_dof)
+      .endObject();
+  w.key("perception")
+      .beginObject()
+      .field("frames", static_cast<unsigned long long>(s.perception_frames))
+      .field("visibility_mean", s.visibility_mean)
+      .field("features_tracked_mean", s.features_tracked_mean)
       .endObject();
   w.key("planner")
       .beginObject()
@@ -247,6 +298,7 @@ std::string summaryJson(const RunSummary& s) {
       .field("solve_p50_ms", s.solve_p50_ms)
       .field("solve_p99_ms", s.solve_p99_ms)
       .field("cycle_p99_ms", s.cycle_p99_ms)
+      .field("plan_visibility_mean", s.plan_visibility_mean)
       .endObject();
   if (s.observed_map) {
     w.key("mapping")

@@ -27,6 +27,9 @@ SimTask::SimTask(const middleware::TaskConfig& config, Options options, Ports po
   if (ports_.frames_to_mapping.connected() || ports_.frames_to_estimation.connected()) {
     camera_ = std::make_unique<sim::StereoCamera>(*o_.world, o_.camera, o_.seed);
   }
+  if (ports_.landmarks.connected()) {
+    landmark_camera_ = std::make_unique<sim::LandmarkCamera>(*o_.world, o_.camera, o_.seed);
+  }
   const double sim_hz = this->config().rateHz();
   imu_every_ = everyNth(sim_hz, o_.imu.rate_hz);
   lidar_every_ = everyNth(sim_hz, o_.lidar.rate_hz);
@@ -72,6 +75,12 @@ void SimTask::step(core::TimeNs t_release_ns) {
     frame_ = camera_->render(t_release_ns, p_W, yaw);
     next_frame_ns_ += frame_period_ns_;
   }
+  landmarks_.reset();
+  if (landmark_camera_ && t_release_ns >= next_landmarks_ns_) {
+    landmark_camera_->observe(t_release_ns, p_W, yaw, landmark_frame_);
+    landmarks_ = std::make_shared<const estimation::FeatureFrame>(estimation::toFeatureFrame(landmark_frame_));
+    next_landmarks_ns_ += frame_period_ns_;
+  }
 
   if (o_.world->collides(p_W, o_.airframe.collision_radius_m)) {
     collision_p_W_ = p_W;
@@ -103,6 +112,10 @@ void SimTask::commit(core::TimeNs t_visible_ns) {
     if (ports_.frames_to_mapping.connected()) (void)ports_.frames_to_mapping.tryPush(frame_);
     if (ports_.frames_to_estimation.connected()) (void)ports_.frames_to_estimation.tryPush(frame_);
     frame_.reset();
+  }
+  if (landmarks_) {
+    (void)ports_.landmarks.tryPush(std::move(landmarks_));
+    landmarks_.reset();
   }
 }
 

@@ -85,7 +85,7 @@ MappingTask::Options mappingOptions(const Mission& m) {
   return o;
 }
 
-PlanningTask::Options planningOptions(const Mission& m, const core::WallClock* budget_clock) {
+PlanningTask::Options planningOptions(const Mission& m, const core::WallClock* budget_clock, bool record_problems) {
   PlanningTask::Options o{.airframe = m.airframe,
                           .nmpc = m.nmpc,
                           .seed = m.seed,
@@ -96,7 +96,8 @@ PlanningTask::Options planningOptions(const Mission& m, const core::WallClock* b
                           .budget_clock = budget_clock,
                           .u_trim = m.trim.u,
                           .input_limits = m.input_limits,
-                          .control_period_s = 1.0 / m.task("control").rateHz()};
+                          .control_period_s = 1.0 / m.task("control").rateHz(),
+                          .record_problems = record_problems};
   if (m.prediction_s > 0.0) {
     // Perfect map prediction simulates the sensor against the true world (thesis §6.4.2): the
     // one way the true world reaches an algorithm module, through the app's view of the sim.
@@ -137,10 +138,19 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
   const bool lidar_map = observed && m.sensor == SensorKind::kLidar;
   const bool stereo_map = observed && m.sensor == SensorKind::kStereo;
   const bool ukf = m.estimator == EstimatorKind::kUkf;
+  // The visibility cost's features: S-UKF-LG's front end, else the landmark camera.
+  // Recorded problems carry the features too, so they replay with and without the cost.
+  const bool features = m.nmpc.transcription.visibility.enabled ||
+                          (env.record_problems && (ukf || !m.world->landmarks().empty()));
+  const bool landmarks = features && !ukf;
   using FrameWriter = middleware::QueueWriter<FramePtr, 8>;
   using FrameReader = middleware::QueueReader<FramePtr, 8>;
   using ScanWriter = middleware::QueueWriter<core::LidarScan, 64>;
   using ScanReader = middleware::QueueReader<core::LidarScan, 64>;
+  using LandmarksWriter = middleware::QueueWriter<FeatureFramePtr, 8>;
+  using LandmarksReader = middleware::QueueReader<FeatureFramePtr, 8>;
+  using FeatureMapWriter = middleware::MailboxWriter<FeatureMapPtr>;
+  using FeatureMapReader = middleware::MailboxReader<FeatureMapPtr>;
 
   s->sim = std::make_unique<SimTask>(
       m.task("sim"), simOptions(m),
@@ -152,16 +162,24 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
           .lidar = lidar_map ? w.writer(ch.lidar, "sim") : ScanWriter{},
           .frames_to_estimation = ukf ? w.writer(ch.frames_to_estimation, "sim") : FrameWriter{},
           .frames_to_mapping = stereo_map ? w.writer(ch.frames_to_mapping, "sim") : FrameWriter{},
+          .landmarks = landmarks ? w.writer(ch.landmarks, "sim") : LandmarksWriter{},
           .events = w.writer(ch.sim_events, "sim"),
       },
       std::move(env.request_stop));
 
   s->estimation = std::make_unique<EstimationTask>(
-      m.task("estimation"), EstimationTask::Options{.estimator = m.estimator, .ukf = m.estimation},
+      m.task("estimation"),
+      EstimationTask::Options{.estimator = m.estimator,
+                              .ukf = m.estimation,
+                              .theta_max_rad = m.nmpc.transcription.visibility.theta_max_rad,
+                              .feature_window_s = m.nmpc.transcription.visibility.window_s,
+                              .max_features = m.nmpc.transcription.visibility.max_features},
       EstimationTask::Ports{
           .truth = w.reader(ch.truth_to_estimation, "estimation"),
           .imu = w.reader(ch.imu, "estimation"),
           .frames = ukf ? w.reader(ch.frames_to_estimation, "estimation") : FrameReader{},
+          .landmarks = landmarks ? w.reader(ch.landmarks, "estimation") : LandmarksReader{},
+          .features = features ? w.writer(ch.features_to_planning, "estimation") : FeatureMapWriter{},
           .to_control = w.writer(ch.estimate_to_control, "estimation"),
           .to_planning = w.writer(ch.estimate_to_planning, "estimation"),
           .to_mapping = w.writer(ch.estimate_to_mapping, "estimation"),
@@ -179,10 +197,13 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
           .to_telemetry = w.writer(ch.map_to_telemetry, "mapping"),
       });
 
-  s->planning = std::make_unique<PlanningTask>(m.task("planning"), planningOptions(m, env.planning_budget),
+  s->planning = std::make_unique<PlanningTask>(m.task("planning"), planningOptions(m, env.planning_budget, env.record_problems),
                                                PlanningTask::Ports{
                                                    .map = w.reader(ch.map_to_planning, "planning"),
                                                    .estimate = w.reader(ch.estimate_to_planning, "planning"),
+                                                   .features = features
+                                                                   ? w.reader(ch.features_to_planning, "planning")
+                                                                   : FeatureMapReader{},
                                                    .policy = w.writer(ch.policy, "planning"),
                                                    .log = w.writer(ch.plan_log, "planning"),
                                                    .events = w.writer(ch.planning_events, "planning"),

@@ -94,11 +94,15 @@ void SUkfLg::addImu(const core::ImuSample& sample) {
 
 void SUkfLg::addFrame(const core::StereoFrame& frame) {
   if (status_.health != EstimatorHealth::kOk) return;
-  enqueue(front_end_.process(frame));
+  last_features_ = front_end_.process(frame);
+  have_last_ = true;
+  enqueue(last_features_);
 }
 
 void SUkfLg::addLandmarks(const FeatureFrame& frame) {
   if (status_.health != EstimatorHealth::kOk) return;
+  last_features_ = frame;
+  have_last_ = true;
   enqueue(frame);
 }
 
@@ -227,7 +231,10 @@ NavState SUkfLg::toNav(const ImuState& imu, const Matrix15d& P, const Eigen::Vec
   n.v_W = imu.v_W;
   n.p_W = imu.p_W;
   n.omega_B = gyro_B - imu.bg_B;
-  n.cov_diag = StateHelper::navCovariance(imu, P).diagonal();
+  const Matrix9d C = StateHelper::navCovariance(imu, P);
+  n.cov_diag = C.diagonal();
+  n.cov_attitude = C.block<3, 3>(0, 0);
+  n.cov_position = C.block<3, 3>(6, 6);
   return n;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -24,6 +25,10 @@ using detail::kZ;
 constexpr double kInitialTrustRegionRadius = 1e4;  // Ceres' default
 constexpr double kMinCarriedRadius = 1e-6;
 constexpr double kStallRatio = 0.5;  // a round that kept more than this of its cost stalled
+/// Penalty floor of the visibility rounds: with μ = 1 a unit of visibility gradient moves the
+/// scaled defects by O(1), a thousand tolerances; 1e3 keeps a cost round near the constraints.
+constexpr double kVisibilityMu = 1e3;
+constexpr double kVisibilityMinGain = 1e-6;  // relative Σσ gain below which the cost rounds end
 
 /// Scale of the input bounds' residuals: 1 rad/s of surface rate, 0.1 of throttle.
 KnotVector boundInvScale(const core::StateVector& inv_defect_scale) {
@@ -52,6 +57,10 @@ class DirectTranscription::Impl final : public ceres::EvaluationCallback {
     shared_.inv_scale = options_.defect_scale.cwiseInverse();
     shared_.inv_obstacle_scale = 1.0 / options_.obstacle_scale_m;
     shared_.hinge_eps = options_.hinge_smoothing;
+    if (options_.visibility.enabled) {
+      vis_.shape = VisibilityShape::from(options_.visibility);
+      shared_.visibility = &vis_;
+    }
     bounds_.inv_scale = boundInvScale(shared_.inv_scale);
     al_.reset(n_, options_.mu_initial);
     buildProblem();
@@ -85,6 +94,15 @@ class DirectTranscription::Impl final : public ceres::EvaluationCallback {
     return std::max({m.max_defect, m.max_bound, m.max_violation_m * shared_.inv_obstacle_scale});
   }
   void updateMultipliers();
+  /// Σ_k Σ_i σ over knots 1..N at the current parameters.
+  [[nodiscard]] double visibilitySum() const {
+    double s = 0.0;
+    for (int k = 1; k <= n_; ++k) s += vis_.sum(z_[static_cast<std::size_t>(k)]);
+    return s;
+  }
+  /// The visibility rounds (see the header), from a feasible iterate; leaves the best
+  /// feasible iterate in z_, h_.
+  void improveVisibility(const std::function<double()>& remaining_s, TranscriptionStats& st);
   [[nodiscard]] ceres::Solver::Options solverOptions(double remaining_s);
 
   /// Ends an LM round as soon as the iterate is feasible.
@@ -99,6 +117,39 @@ class DirectTranscription::Impl final : public ceres::EvaluationCallback {
     Impl* impl_;
   };
 
+  /// Keeps the most visible feasible iterate seen (checked after every LM iteration).
+  class BestFeasible final : public ceres::IterationCallback {
+   public:
+    explicit BestFeasible(Impl* impl) : impl_(impl) {}
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& /*summary*/) override {
+      offer();
+      return ceres::SOLVER_CONTINUE;
+    }
+    /// Take the current iterate if it is feasible and more visible than the best.
+    void offer() {
+      if (!impl_->feasible(impl_->measure())) return;
+      const double v = impl_->visibilitySum();
+      if (have_ && !(v > best_)) return;
+      have_ = true;
+      best_ = v;
+      z_ = impl_->z_;
+      h_ = impl_->h_;
+    }
+    [[nodiscard]] double best() const noexcept { return best_; }
+    void restore() const {
+      if (!have_) return;
+      impl_->z_ = z_;
+      impl_->h_ = h_;
+    }
+
+   private:
+    Impl* impl_;
+    bool have_ = false;
+    double best_ = 0.0;
+    std::vector<KnotVector> z_;
+    double h_ = 0.0;
+  };
+
   model::FixedWingDynamics dynamics_;
   TranscriptionOptions options_;
   int n_;
@@ -108,6 +159,7 @@ class DirectTranscription::Impl final : public ceres::EvaluationCallback {
   detail::BoundModel bounds_;
   detail::AlState al_;
   detail::Shared shared_;
+  detail::VisibilityModel vis_;
   std::vector<KnotVector> z_;  // parameter blocks (never reallocated)
   double h_ = 0.1;             // parameter block
   std::unique_ptr<ceres::Problem> problem_;
@@ -140,6 +192,89 @@ void DirectTranscription::Impl::buildProblem() {
   for (int k = 0; k <= n_; ++k) {
     problem_->AddResidualBlock(new detail::BoundCost(&shared_, k), nullptr, z_[static_cast<std::size_t>(k)].data());
   }
+  if (shared_.visibility != nullptr) {
+    for (int k = 1; k <= n_; ++k) {
+      problem_->AddResidualBlock(new detail::VisibilityKnotCost(&shared_, options_.visibility.max_features), nullptr,
+                                 z_[static_cast<std::size_t>(k)].data());
+    }
+  }
+}
+
+void DirectTranscription::Impl::improveVisibility(const std::function<double()>& remaining_s,
+                                                  TranscriptionStats& st) {
+  BestFeasible best(this);
+  best.offer();  // the first feasible iterate
+  st.visibility_first_feasible = best.best();
+  FeasibleStop stop(this);
+  al_.reset(n_, std::max(al_.mu, kVisibilityMu));
+  double previous = std::numeric_limits<double>::infinity();
+  int budget = options_.visibility.max_iterations;
+  const auto run = [&](int max_iterations, ceres::IterationCallback* cb, double& time_left) {
+    time_left = remaining_s();
+    if (time_left < 0.0) return -1;
+    ceres::Solver::Options so = solverOptions(time_left);
+    so.max_num_iterations = max_iterations;
+    so.callbacks.push_back(cb);
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, problem_.get(), &summary);
+    const int used = std::max(0, summary.num_successful_steps) + std::max(0, summary.num_unsuccessful_steps);
+    st.iterations += used;
+    ++st.al_rounds;
+    return used;
+  };
+  double time_left = 0.0;
+  // The timing hold (speed_band_mps > 0): h fixed, each knot's forward speed within the band
+  // around the first feasible iterate's, as soft bounds like the others (so `feasible` and
+  // the restorations respect them).
+  const double band = options_.visibility.speed_band_mps;
+  const std::vector<KnotVector> lower = bounds_.lower, upper = bounds_.upper;
+  if (band > 0.0) {
+    problem_->SetParameterBlockConstant(&h_);
+    constexpr int kVx = core::sx::kVel;
+    for (int k = 1; k <= n_; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      bounds_.lower[i][kVx] = std::max(lower[i][kVx], z_[i][kVx] - band);
+      bounds_.upper[i][kVx] = std::min(upper[i][kVx], z_[i][kVx] + band);
+    }
+  }
+  while (budget > 0) {
+    const double before = best.best();
+    vis_.active = true;
+    const int used = run(std::min(budget, options_.max_iterations), &best, time_left);
+    vis_.active = false;
+    if (used < 0) {
+      st.hit_time_cap = true;
+      break;
+    }
+    budget -= used;
+    st.visibility_iterations += used;
+    const detail::ConstraintMeasure m = measure();
+    if (!feasible(m)) {
+      // λ ← λ + μc for the problem with the cost; μ grows when the violation did not fall 4×.
+      updateMultipliers();
+      const double now = infeasibility(m);
+      if (now > 0.25 * previous) al_.mu = std::min(al_.mu * options_.mu_growth, options_.mu_max);
+      previous = now;
+      // Restoration: the zero-cost problem from here (zero multipliers), to the first feasible
+      // iterate, which `best` then weighs.
+      const detail::AlState cost_al = al_;
+      al_.reset(n_, cost_al.mu);
+      const int restored = run(options_.max_iterations, &stop, time_left);
+      al_ = cost_al;
+      if (restored < 0) {
+        st.hit_time_cap = true;
+        break;
+      }
+      best.offer();
+    }
+    if (used == 0 || !(best.best() > before + kVisibilityMinGain * std::max(1.0, before))) break;
+  }
+  if (band > 0.0) {
+    problem_->SetParameterBlockVariable(&h_);
+    bounds_.lower = lower;
+    bounds_.upper = upper;
+  }
+  best.restore();
 }
 
 void DirectTranscription::Impl::updateMultipliers() {
@@ -296,6 +431,22 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
     if (now > 0.25 * previous) al_.mu = std::min(al_.mu * options_.mu_growth, options_.mu_max);
     previous = now;
     radius = kInitialTrustRegionRadius;  // a new subproblem
+  }
+
+  if (shared_.visibility != nullptr) {
+    const auto keep = std::min(problem.features_W.size(), static_cast<std::size_t>(options_.visibility.max_features));
+    vis_.features_W.assign(problem.features_W.begin(), problem.features_W.begin() + static_cast<std::ptrdiff_t>(keep));
+    st.features = static_cast<int>(keep);
+    if (feasible(m) && keep > 0 && options_.visibility.max_iterations > 0 && !st.hit_time_cap) {
+      const auto remaining_s = [&]() -> double {
+        if (!capped) return 0.0;  // 0 = no Ceres time limit
+        const double left = (options_.max_solve_ms - elapsedMs()) * 1e-3;
+        return left > 0.0 ? left : -1.0;
+      };
+      improveVisibility(remaining_s, st);
+      m = measure();
+    }
+    st.visibility = visibilitySum();
   }
 
   // The result: the last iterate with xdot = f(x_k, u_k) (measure() evaluated the model there).

@@ -12,6 +12,7 @@
 #include <ceres/ceres.h>
 #include <Eigen/Core>
 
+#include "aerobat/planning/visibility_cost.hpp"
 #include "direct_transcription_model.hpp"
 
 namespace aerobat::planning::detail {
@@ -36,6 +37,24 @@ struct AlState {
   }
 };
 
+/// The features of eq. 5.2 for the current solve. `active` switches the visibility residuals
+/// on (cost steps) or to zero with zero Jacobian (the feasibility phase and restorations, which
+/// then pose exactly the zero-cost problem).
+struct VisibilityModel {
+  bool active = false;
+  std::vector<Eigen::Vector3d> features_W;  ///< at most the residual blocks' size
+  VisibilityShape shape;
+
+  /// Σ_i σ(x, l_i) at one knot's block (position and yaw of its state part).
+  [[nodiscard]] double sum(const KnotVector& z) const {
+    const double* p = z.data() + core::sx::kPos;
+    const double yaw = z[core::sx::kEuler + 2];
+    double s = 0.0;
+    for (const auto& l : features_W) s += visibility(p, yaw, l, shape);
+    return s;
+  }
+};
+
 /// What the cost functions read.
 struct Shared {
   const HermiteSimpsonModel* model = nullptr;
@@ -45,6 +64,7 @@ struct Shared {
   core::StateVector inv_scale = core::StateVector::Ones();  ///< defects
   double inv_obstacle_scale = 1.0;
   double hinge_eps = 0.0;  ///< rounding of the inequality residuals (scaled units)
+  const VisibilityModel* visibility = nullptr;  ///< null when the cost is off
 };
 
 /// AL residual of g ≥ 0: sqrt(μ) max(0, t), t = λ/μ − g, with the kink rounded off as
@@ -195,6 +215,44 @@ class BoundCost final : public ceres::SizedCostFunction<2 * kZ, kZ> {
  private:
   const Shared* s_;
   std::size_t k_;
+};
+
+/// The visibility residuals of knot k ≥ 1 (eq. 5.2 in least-squares form, visibility_cost.hpp):
+/// one per feature slot, r_i = √(2w) sin(aθ_i/2) inside the cone and √(2w) outside; slots past
+/// the solve's features, and every slot while the model is inactive, are 0 with zero Jacobian.
+/// Only r_W and ψ enter: the Jacobian is taken with a 4-wide Jet over (x, y, z, ψ).
+class VisibilityKnotCost final : public ceres::CostFunction {
+ public:
+  VisibilityKnotCost(const Shared* s, int slots) : s_(s) {
+    set_num_residuals(slots);
+    mutable_parameter_block_sizes()->push_back(kZ);
+  }
+  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    using Jet = ceres::Jet<double, 4>;
+    const VisibilityModel& v = *s_->visibility;
+    const int slots = num_residuals();
+    double* J = (jacobians != nullptr) ? jacobians[0] : nullptr;
+    std::fill(residuals, residuals + slots, 0.0);
+    if (J != nullptr) std::fill(J, J + static_cast<std::ptrdiff_t>(slots) * kZ, 0.0);
+    if (!v.active) return true;
+    const double* z = params[0];
+    const Jet p[3] = {Jet(z[core::sx::kPos], 0), Jet(z[core::sx::kPos + 1], 1), Jet(z[core::sx::kPos + 2], 2)};
+    const Jet yaw(z[core::sx::kEuler + 2], 3);
+    const int n = std::min(slots, static_cast<int>(v.features_W.size()));
+    for (int i = 0; i < n; ++i) {
+      const Jet r = visibilityResidual(p, yaw, v.features_W[static_cast<std::size_t>(i)], v.shape);
+      residuals[i] = r.a;
+      if (J != nullptr) {
+        double* row = J + static_cast<std::ptrdiff_t>(i) * kZ;
+        for (int c = 0; c < 3; ++c) row[core::sx::kPos + c] = r.v[c];
+        row[core::sx::kEuler + 2] = r.v[3];
+      }
+    }
+    return true;
+  }
+
+ private:
+  const Shared* s_;
 };
 
 }  // namespace aerobat::planning::detail

@@ -376,6 +376,7 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   problem.u_guess = trimAt(res.horizon.v_W.norm()).u;
   problem.field = obstacleField(request);
   problem.at_goal = res.horizon.rule == HorizonRule::kGoal;
+  if (request.features) problem.features_W = *request.features;  // used when visibility is on
   const int n = transcription_.options().knots;
   // Cold-start guide: the path up to the horizon's time on it. A frontier midpoint lies off the
   // path (the mean of the frontier the path crosses), and so may a frontier intersection (slid

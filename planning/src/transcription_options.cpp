@@ -70,6 +70,7 @@ TranscriptionOptions TranscriptionOptions::fromConfig(const core::ConfigNode& pl
   o.al_rounds = static_cast<int>(planner.getInt("al_rounds", d.al_rounds, 1, 100));
   o.max_solve_ms = planner.getNumber("max_solve_ms", d.max_solve_ms, 0.0, 60'000.0);
   o.warm_start = planner.get<bool>("warm_start", d.warm_start);
+  o.visibility = VisibilityOptions::fromConfig(planner);
   return o;
 }
 
@@ -90,6 +91,7 @@ void TranscriptionOptions::validate() const {
     fail("need obstacle_scale_m > 0, mu_initial > 0, mu_growth >= 1, mu_max >= mu_initial");
   }
   if (!(pitch_margin_rad > 0.0 && pitch_margin_rad < 1.5)) fail("pitch_margin_rad must be in (0, 1.5)");
+  visibility.validate();
 }
 
 std::string TranscriptionOptions::describe() const {
@@ -111,7 +113,7 @@ std::string TranscriptionOptions::describe() const {
   } else {
     os << "none";
   }
-  os << ", warm start " << (warm_start ? "on" : "off") << "\n";
+  os << ", warm start " << (warm_start ? "on" : "off") << "\n  " << visibility.describe();
   return os.str();
 }
 

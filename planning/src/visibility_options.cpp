@@ -11,6 +11,7 @@ namespace {
 constexpr double kMaxWeight = 1e6;
 constexpr double kMaxWindowS = 60.0;
 constexpr long kMaxFeatures = 4096;
+constexpr long kMaxIterations = 10000;
 
 void requirePositive(const core::ConfigNode& node, const std::string& key, double v) {
   if (!(v > 0.0)) {
@@ -44,6 +45,8 @@ VisibilityOptions VisibilityOptions::fromConfig(const core::ConfigNode& planner)
   requirePositive(v, "theta_max_rad", o.theta_max_rad);
   o.window_s = v.getNumber("window_s", d.window_s, 0.0, kMaxWindowS);
   o.max_features = static_cast<int>(v.getInt("max_features", d.max_features, 1, kMaxFeatures));
+  o.max_iterations = static_cast<int>(v.getInt("max_iterations", d.max_iterations, 0, kMaxIterations));
+  o.speed_band_mps = v.getNumber("speed_band_mps", d.speed_band_mps, 0.0, 100.0);
   return o;
 }
 
@@ -53,6 +56,8 @@ void VisibilityOptions::validate() const {
   if (!(theta_max_rad > 0.0 && theta_max_rad <= std::numbers::pi)) fail("theta_max_rad must be in (0, pi]");
   if (!(window_s >= 0.0 && window_s <= kMaxWindowS)) fail("window_s must be in [0, 60] s");
   if (max_features < 1 || max_features > kMaxFeatures) fail("max_features must be in [1, 4096]");
+  if (max_iterations < 0 || max_iterations > kMaxIterations) fail("max_iterations must be in [0, 10000]");
+  if (!(speed_band_mps >= 0.0 && speed_band_mps <= 100.0)) fail("speed_band_mps must be in [0, 100]");
 }
 
 std::string VisibilityOptions::describe() const {
@@ -63,7 +68,13 @@ std::string VisibilityOptions::describe() const {
     return os.str();
   }
   os << "on, weight " << weight << ", theta_max " << theta_max_rad << " rad, features of the last " << window_s
-     << " s, at most " << max_features << " per knot\n";
+     << " s, at most " << max_features << " per knot, " << max_iterations
+     << " iterations after the first feasible one, timing hold ";
+  if (speed_band_mps > 0.0) {
+    os << "+-" << speed_band_mps << " m/s\n";
+  } else {
+    os << "off\n";
+  }
   return os.str();
 }
 

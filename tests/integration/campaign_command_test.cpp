@@ -213,7 +213,7 @@ TEST(CampaignTable, AbortedRunsAreListedApartAndLeftOutOfTheSuccessRatio) {
   EXPECT_NE(md.find("| lidar | 2/3 |"), std::string::npos) << md;
   EXPECT_NE(md.find("2 run(s) aborted (stopped by a signal), left out of the successes / runs above"), std::string::npos)
       << md;
-  EXPECT_NE(md.find("| 2 | 4 5 |\n"), std::string::npos) << "failed seeds, then aborted seeds: " << md;
+  EXPECT_NE(md.find("| 2 | 4 5 | "), std::string::npos) << "failed seeds, then aborted seeds: " << md;
 
   const YAML::Node j = YAML::Load(campaignTableJson(args, {cell}));
   const YAML::Node c = j["cells"][0];

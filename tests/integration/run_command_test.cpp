@@ -198,8 +198,12 @@ TEST(RunCommand, SymlinksPlantedInOutAreReplacedNeverWrittenThrough) {
 
 TEST(RunCommand, AWriteThatFailsLeavesNoPartialRow) {
   const auto out = freshDir("failed_write");
-  // 64 KiB per file: summary.json fits, two seconds of trajectory.csv do not.
+  // 64 KiB per file: summary.json fits, two seconds of trajectory.csv do not. In real time the
+  // recorder writes a batch every 50 ms of wall time, so the first batches fit before the
+  // limit; in lockstep the whole flight takes a few batches, each larger than the limit, and
+  // whether any row lands first depends on the machine's speed.
   std::vector<std::string> args = shortFlight(out);
+  args[3] = "realtime";
   args[7] = "time_limit_s=2";
   const ExecResult r = runExeArgv(args, ExecOptions{64 * 1024});
   EXPECT_EQ(r.code, 1) << r.out;

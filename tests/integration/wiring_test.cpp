@@ -68,6 +68,16 @@ TEST(Wiring, ModesDecideTheSensorFlows) {
   EXPECT_FALSE(lidar.count("frames_to_mapping"));
 }
 
+TEST(Wiring, TheVisibilityCostGetsItsFeaturesFromTheFrontEndOrTheLandmarkCamera) {
+  EXPECT_FALSE(channelNames(wiringOf("hallway.yaml", {"estimator=ukf"})).count("features_to_planning"));
+  const auto ukf = channelNames(wiringOf("hallway.yaml", {"estimator=ukf", "planner.visibility_cost=1"}));
+  EXPECT_TRUE(ukf.count("features_to_planning"));
+  EXPECT_FALSE(ukf.count("landmarks")) << "S-UKF-LG's own front end gives the features";
+  const auto truth = channelNames(wiringOf("hallway.yaml", {"planner.visibility.enabled=true"}));
+  EXPECT_TRUE(truth.count("features_to_planning"));
+  EXPECT_TRUE(truth.count("landmarks")) << "without S-UKF-LG, the landmark camera";
+}
+
 TEST(Wiring, RefusesASecondProducerOrConsumer) {
   QueueChannel<int, 4> q{{"q", "int"}};
   Wiring w;

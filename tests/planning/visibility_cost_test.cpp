@@ -247,19 +247,25 @@ TEST(VisibilityOptions, DefaultsAreOffAndTheIssueFigures) {
   EXPECT_EQ(o.theta_max_rad, 0.75);
   EXPECT_EQ(o.window_s, 0.2);
   EXPECT_EQ(o.max_features, 64);
+  EXPECT_EQ(o.max_iterations, 60);
+  EXPECT_EQ(o.speed_band_mps, 0.25);
   EXPECT_NO_THROW(o.validate());
   EXPECT_NE(o.describe().find("off"), std::string::npos);
 }
 
 TEST(VisibilityOptions, ReadsTheGroupAndTheShorthand) {
   const VisibilityOptions g = VisibilityOptions::fromConfig(planner(
-      "planner: {visibility: {enabled: true, weight: 3, theta_max_rad: 0.5, window_s: 0.5, max_features: 10}}"));
+      "planner: {visibility: {enabled: true, weight: 3, theta_max_rad: 0.5, window_s: 0.5, max_features: 10, "
+      "max_iterations: 5, speed_band_mps: 0}}"));
   EXPECT_TRUE(g.enabled);
   EXPECT_EQ(g.weight, 3.0);
   EXPECT_EQ(g.theta_max_rad, 0.5);
   EXPECT_EQ(g.window_s, 0.5);
   EXPECT_EQ(g.max_features, 10);
+  EXPECT_EQ(g.max_iterations, 5);
+  EXPECT_EQ(g.speed_band_mps, 0.0);
   EXPECT_NE(g.describe().find("weight 3"), std::string::npos);
+  EXPECT_NE(g.describe().find("timing hold off"), std::string::npos);
   const VisibilityOptions s = VisibilityOptions::fromConfig(planner("planner: {visibility_cost: 2.5}"));
   EXPECT_TRUE(s.enabled);
   EXPECT_EQ(s.weight, 2.5);
@@ -280,6 +286,8 @@ TEST(VisibilityOptions, RejectsBadValuesNamingFileAndKey) {
       {"planner: {visibility: {theta_max_rad: 3.5}}", "planner.visibility.theta_max_rad"},
       {"planner: {visibility: {window_s: -0.1}}", "planner.visibility.window_s"},
       {"planner: {visibility: {max_features: 0}}", "planner.visibility.max_features"},
+      {"planner: {visibility: {max_iterations: -1}}", "planner.visibility.max_iterations"},
+      {"planner: {visibility: {speed_band_mps: -0.1}}", "planner.visibility.speed_band_mps"},
       {"planner: {visibility: {enabled: maybe}}", "planner.visibility.enabled"},
       {"planner: {visibility: 1}", "planner.visibility"},
   };
@@ -304,6 +312,12 @@ TEST(VisibilityOptions, ValidateChecksOptionsBuiltInCode) {
   EXPECT_THROW(o.validate(), core::ConfigError);
   o = VisibilityOptions{};
   o.max_features = 0;
+  EXPECT_THROW(o.validate(), core::ConfigError);
+  o = VisibilityOptions{};
+  o.max_iterations = -1;
+  EXPECT_THROW(o.validate(), core::ConfigError);
+  o = VisibilityOptions{};
+  o.speed_band_mps = -1.0;
   EXPECT_THROW(o.validate(), core::ConfigError);
 }
 

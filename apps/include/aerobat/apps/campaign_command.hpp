@@ -52,6 +52,8 @@ struct CampaignRunResult {
   double min_clearance_m = 0.0;
   double position_rmse_m = 0.0;
   double final_position_error_m = 0.0;
+  double visibility_mean = 0.0;        ///< summary.json perception (0 when absent)
+  double features_tracked_mean = 0.0;
   long long solves = 0, feasible = 0;
   double solve_p50_ms = 0.0;
   long long planning_misses = 0, control_misses = 0;

@@ -13,6 +13,7 @@
 #include "aerobat/control/tvlqr_policy.hpp"
 #include "aerobat/core/event.hpp"
 #include "aerobat/core/sensor_data.hpp"
+#include "aerobat/estimation/feature_frame.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
 
 namespace aerobat::apps {
@@ -21,6 +22,8 @@ using FramePtr = std::shared_ptr<const core::StereoFrame>;
 using PolicyPtr = std::shared_ptr<const control::TvlqrPolicy>;
 using MapPtr = std::shared_ptr<const mapping::MapSnapshot>;
 using PlanPtr = std::shared_ptr<const PlanRecord>;
+using FeatureFramePtr = std::shared_ptr<const estimation::FeatureFrame>;
+using FeatureMapPtr = std::shared_ptr<const FeatureMapMsg>;
 
 inline constexpr std::size_t kEventQueueSize = 256;
 using EventChannel = QueueChannel<core::Event, kEventQueueSize>;
@@ -34,12 +37,15 @@ struct Channels {
   QueueChannel<FramePtr, 8> frames_to_estimation{{"frames_to_estimation", "StereoFrame"}};
   QueueChannel<core::LidarScan, 64> lidar{{"lidar", "LidarScan"}};
   QueueChannel<FramePtr, 8> frames_to_mapping{{"frames_to_mapping", "StereoFrame"}};
+  /// The landmark camera's observations (the visibility cost's features without S-UKF-LG).
+  QueueChannel<FeatureFramePtr, 8> landmarks{{"landmarks", "FeatureFrame"}};
   // The estimate, one mailbox per reader.
   MailboxChannel<EstimateMsg> estimate_to_control{{"estimate_to_control", "EstimateMsg"}};
   MailboxChannel<EstimateMsg> estimate_to_planning{{"estimate_to_planning", "EstimateMsg"}};
   MailboxChannel<EstimateMsg> estimate_to_mapping{{"estimate_to_mapping", "EstimateMsg"}};
   // Map, plan and command.
   MailboxChannel<MapPtr> map_to_planning{{"map_to_planning", "MapSnapshot"}};
+  MailboxChannel<FeatureMapPtr> features_to_planning{{"features_to_planning", "FeatureMap"}};
   MailboxChannel<PolicyPtr> policy{{"policy", "TvlqrPolicy"}};
   MailboxChannel<CommandMsg> command{{"command", "CommandMsg"}};
 

@@ -29,6 +29,7 @@ struct RunArgs {
   core::ClockKind clock = core::ClockKind::kRealtime;
   std::optional<unsigned long> seed;
   std::string out_dir;             ///< empty: no output files
+  std::string record_problems;     ///< --record-problems FILE: the planning problems (problem_log.hpp); empty: none
   std::vector<std::string> sets;   ///< key=value overrides, in order
   std::vector<OverrunInjection> injections;
   bool no_dds = false;

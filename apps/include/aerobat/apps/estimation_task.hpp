@@ -13,6 +13,12 @@
 /// Divergence (S-UKF-LG's status() turning kDiverged): an kEstimatorReset event, then a
 /// re-initialisation from the last healthy estimate -- never from the truth -- with the
 /// configured initial covariance. The published estimate stays the last healthy one meanwhile.
+///
+/// Perception: every camera frame the estimator saw (S-UKF-LG's front-end features) or, when
+/// connected, every landmark-camera frame (truth and imu estimators) counts towards the
+/// perception figures of EstimateMsg. With the `features` port connected (the visibility cost)
+/// those frames' features are triangulated at the estimate of their time into a FeatureWindow
+/// and the window's newest are published to planning after every cycle that saw a frame.
 
 #include <cstdint>
 #include <memory>
@@ -21,6 +27,7 @@
 #include "aerobat/core/modes.hpp"
 #include "aerobat/estimation/estimator.hpp"
 #include "aerobat/estimation/estimator_options.hpp"
+#include "aerobat/estimation/feature_window.hpp"
 #include "aerobat/middleware/task.hpp"
 
 namespace aerobat::apps {
@@ -30,11 +37,16 @@ class EstimationTask final : public middleware::Task {
   struct Options {
     core::EstimatorKind estimator = core::EstimatorKind::kTruth;
     estimation::EstimatorOptions ukf;  ///< used by kUkf
+    double theta_max_rad = 0.75;       ///< θ_max of the perception figures' σ (planner.visibility)
+    double feature_window_s = 0.2;     ///< features published: those of the last window_s
+    int max_features = 64;             ///< ... at most this many, newest first
   };
   struct Ports {
     middleware::MailboxReader<TruthSample> truth;  ///< initial state, servo feedback, pass-through
     middleware::QueueReader<core::ImuSample, 512> imu;
     middleware::QueueReader<FramePtr, 8> frames;  ///< connected for S-UKF-LG
+    middleware::QueueReader<FeatureFramePtr, 8> landmarks;  ///< the landmark camera (no S-UKF-LG)
+    middleware::MailboxWriter<FeatureMapPtr> features;      ///< to planning: the visibility cost's features
     middleware::MailboxWriter<EstimateMsg> to_control, to_planning, to_mapping;
     middleware::QueueWriter<EstimateMsg, 4096> log;
     EventWriter events;
@@ -51,6 +63,9 @@ class EstimationTask final : public middleware::Task {
   void feedSensors(core::TimeNs t_release_ns);
   /// kDiverged -> event and reset from the last healthy estimate.
   void handleDivergence(core::TimeNs t_release_ns);
+  /// Count a frame's perception figures; add its features to the window (features port) as
+  /// seen from the estimate `at_frame`.
+  void onFrame(const estimation::FeatureFrame& frame, const estimation::NavState& at_frame);
 
   Ports ports_;
   std::unique_ptr<estimation::Estimator> estimator_;  ///< null for truth
@@ -60,6 +75,16 @@ class EstimationTask final : public middleware::Task {
   std::uint64_t seq_ = 0;
   std::uint64_t cycle_ = 0;
   std::uint64_t divergences_ = 0;
+  Options o_;
+  estimation::FeatureWindow window_;
+  bool new_features_ = false;
+  std::shared_ptr<FeatureMapMsg> pending_features_;
+  // Perception figures (EstimateMsg).
+  int features_tracked_ = 0;
+  double visibility_ = 0.0;
+  std::uint64_t frames_ = 0;
+  double visibility_sum_ = 0.0;
+  double features_sum_ = 0.0;
 };
 
 }  // namespace aerobat::apps

@@ -15,6 +15,8 @@
 
 namespace aerobat::apps {
 
+struct RecordedProblem;  // problem_log.hpp
+
 /// The simulator's ground truth at one sim step.
 struct TruthSample {
   core::MsgHeader header;
@@ -29,7 +31,26 @@ struct EstimateMsg {
   core::StateVector x = core::StateVector::Zero();
   /// Variances of [attitude (rad²), velocity, position]; zero for the truth pass-through.
   Eigen::Matrix<double, 9, 1> cov_diag = Eigen::Matrix<double, 9, 1>::Zero();
+  /// Full attitude and position blocks of the covariance (the NEES); zero when not tracked.
+  Eigen::Matrix3d cov_attitude = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d cov_position = Eigen::Matrix3d::Zero();
   bool valid = false;
+  /// Perception (the camera frames the estimator saw, or the landmark camera's with truth):
+  /// the newest frame's tracked features and Σσ (θ from their pixels, feature_window.hpp),
+  /// and running sums over every frame since the start, so a flight's per-frame means are
+  /// visibility_sum / frames and features_sum / frames.
+  int features_tracked = 0;
+  double visibility = 0.0;
+  std::uint64_t frames = 0;
+  double visibility_sum = 0.0;
+  double features_sum = 0.0;
+};
+
+/// Features the estimator saw within the visibility window, in the estimate's world frame,
+/// newest first: the l_i of the visibility cost (thesis eq. 5.2).
+struct FeatureMapMsg {
+  core::MsgHeader header;  ///< t_sample_ns = the estimation cycle's release; seq = frames seen
+  std::vector<Eigen::Vector3d> p_W;
 };
 
 /// The control task's output.
@@ -57,9 +78,18 @@ struct PlanRecord {
   int iterations = 0;               ///< transcription solver iterations
   std::string seed;                 ///< "warm" (the previous plan), "cold" (the RRT guide), "" (no solve)
   std::string failure;              ///< why the cycle was infeasible (empty when feasible)
+  /// The visibility cost (when on): features in the problem, Σ_k Σ_i σ of the first feasible
+  /// iterate and of the plan, and the iterations spent on the cost.
+  int features = 0;
+  double visibility_first_feasible = 0.0;
+  double visibility = 0.0;
+  int visibility_iterations = 0;
   std::vector<Eigen::Vector3d> rrt_path;
   std::vector<Eigen::Vector3d> smoothed_path;  ///< sampled
   core::Trajectory trajectory;                 ///< empty when the cycle produced none
+  /// The transcription problem as posed, with its field's source (`--record-problems`); null
+  /// when not recording or when the cycle posed none.
+  std::shared_ptr<const RecordedProblem> problem;
 };
 
 }  // namespace aerobat::apps

@@ -54,10 +54,12 @@ class PlanningTask final : public middleware::Task {
     core::InputVector u_trim = core::InputVector::Zero();  ///< the held input before the first policy
     control::InputLimits input_limits;
     double control_period_s = 0.01;
+    bool record_problems = false;  ///< attach each cycle's problem to its PlanRecord (problem_log.hpp)
   };
   struct Ports {
     middleware::MailboxReader<MapPtr> map;
     middleware::MailboxReader<EstimateMsg> estimate;
+    middleware::MailboxReader<FeatureMapPtr> features;  ///< the visibility cost's features (when on)
     middleware::MailboxWriter<PolicyPtr> policy;
     middleware::QueueWriter<PlanPtr, 256> log;
     EventWriter events;

@@ -60,6 +60,9 @@ struct ReportData {
   /// keeps no covariance (imu dead reckoning).
   std::vector<double> position_3sigma_m;
   std::string estimator = "truth";  ///< names the error plot
+  /// (t_s, Σσ of the frame's tracked features) per camera frame the estimator saw (thesis
+  /// Fig. 5.12); empty: no plot.
+  std::vector<std::pair<double, double>> visibility;
   std::vector<std::string> notes;  ///< lines printed under the title (outcome, figures)
 };
 

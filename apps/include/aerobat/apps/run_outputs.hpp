@@ -32,6 +32,22 @@ struct RunSummary {
   double final_position_error_m = 0.0;
   std::uint64_t divergences = 0;      ///< estimator divergences (each followed by a re-initialisation)
   std::uint64_t frames_dropped = 0;   ///< stereo frames the estimation queue rejected (full)
+  /// Along the trajectory (every published estimate against the truth then): mean position
+  /// error, mean and final trace of the position covariance, and the NEES per degree of
+  /// freedom of position and attitude (e^T P^-1 e / 3 from the full 3×3 blocks; 0 without a
+  /// covariance). Consistent: ≈ 1; < 1 conservative.
+  double position_error_mean_m = 0.0;
+  double position_cov_trace_mean_m2 = 0.0;
+  double position_cov_trace_final_m2 = 0.0;
+  double nees_position_per_dof = 0.0;
+  double nees_attitude_per_dof = 0.0;
+  /// Perception: per camera frame the estimator saw, the mean Σσ of its tracked features (θ
+  /// from their pixels) and the mean number tracked; 0 without frames.
+  std::uint64_t perception_frames = 0;
+  double visibility_mean = 0.0;
+  double features_tracked_mean = 0.0;
+  /// Planner: mean Σσ of the feasible plans with the visibility cost (0 when off).
+  double plan_visibility_mean = 0.0;
   long long solves = 0, feasible = 0;
   double solve_p50_ms = 0.0, solve_p99_ms = 0.0, cycle_p99_ms = 0.0;
   /// Observed-map updates (map: observed): count and wall time per update, ms.

@@ -18,6 +18,7 @@
 #include "aerobat/model/airframe.hpp"
 #include "aerobat/model/fixed_wing_dynamics.hpp"
 #include "aerobat/sim/imu_model.hpp"
+#include "aerobat/sim/landmark_camera.hpp"
 #include "aerobat/sim/lidar_model.hpp"
 #include "aerobat/sim/sensor_options.hpp"
 #include "aerobat/sim/stereo_camera.hpp"
@@ -52,6 +53,8 @@ class SimTask final : public middleware::Task {
     middleware::QueueWriter<core::LidarScan, 64> lidar;
     middleware::QueueWriter<FramePtr, 8> frames_to_estimation;
     middleware::QueueWriter<FramePtr, 8> frames_to_mapping;
+    /// The landmark camera at the camera rate (the visibility cost's features without S-UKF-LG).
+    middleware::QueueWriter<FeatureFramePtr, 8> landmarks;
     EventWriter events;
   };
 
@@ -80,6 +83,10 @@ class SimTask final : public middleware::Task {
   sim::ImuModel imu_;
   sim::LidarModel lidar_;
   std::unique_ptr<sim::StereoCamera> camera_;  ///< only when a consumer needs frames
+  std::unique_ptr<sim::LandmarkCamera> landmark_camera_;  ///< only when `landmarks` is connected
+  sim::LandmarkFrame landmark_frame_;
+  FeatureFramePtr landmarks_;
+  core::TimeNs next_landmarks_ns_ = 0;
 
   core::StateVector x_;
   core::InputVector u_;          ///< command held since the last step (clamped)

@@ -36,6 +36,7 @@ struct StackEnv {
   /// lockstep (iteration caps alone end the solves: bit-identical runs). Outlives the stack.
   const core::WallClock* planning_budget = nullptr;
   FlightRecorder* recorder = nullptr;    ///< telemetry hands it the logs; null: no outputs
+  bool record_problems = false;          ///< plan records carry their problems (--record-problems)
 };
 
 /// Every channel and task of a run, owned in one place.

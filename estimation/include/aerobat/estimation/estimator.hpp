@@ -29,6 +29,10 @@ struct NavState {
   /// Attitude is the world-frame rotation error R = exp(dtheta) R_est, velocity and position
   /// the plain differences v - v_est, p - p_est.
   Eigen::Matrix<double, 9, 1> cov_diag = Eigen::Matrix<double, 9, 1>::Zero();
+  /// The full attitude and position blocks of the same covariance (for the NEES); zero when
+  /// not tracked. Output only: reset() reads cov_diag.
+  Eigen::Matrix3d cov_attitude = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d cov_position = Eigen::Matrix3d::Zero();
 };
 
 /// Write a NavState into the r, euler, v_B, omega_B entries of a 16-state; the actuator entries
@@ -86,6 +90,10 @@ class Estimator {
     (void)t_ns;
     return current();
   }
+  /// The features of the newest frame fed (addFrame after the image front end, or
+  /// addLandmarks), for the perception figures and the visibility cost; null before the first
+  /// or for estimators that use no camera. Valid until the next call that feeds a frame.
+  [[nodiscard]] virtual const FeatureFrame* lastFeatures() const { return nullptr; }
   /// Health. Default: always kOk (implementations without divergence detection).
   [[nodiscard]] virtual EstimatorStatus status() const {
     EstimatorStatus s;

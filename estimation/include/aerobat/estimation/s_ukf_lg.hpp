@@ -83,6 +83,7 @@ class SUkfLg final : public Estimator {
   /// held beyond it. A time before the filter's own returns the filter state (see its t_ns).
   [[nodiscard]] NavState stateAt(core::TimeNs t_ns) const override;
   [[nodiscard]] EstimatorStatus status() const override { return status_; }
+  [[nodiscard]] const FeatureFrame* lastFeatures() const override { return have_last_ ? &last_features_ : nullptr; }
 
   /// Full 9x9 covariance of current()'s [attitude, velocity, position] errors (NavState convention).
   [[nodiscard]] Matrix9d currentNavCovariance() const;
@@ -122,6 +123,8 @@ class SUkfLg final : public Estimator {
   EstimatorStatus status_;
   SUkfLgStats stats_;
   std::uint64_t next_clone_id_ = 1;
+  FeatureFrame last_features_;  ///< the newest frame fed (lastFeatures())
+  bool have_last_ = false;
 };
 
 }  // namespace aerobat::estimation

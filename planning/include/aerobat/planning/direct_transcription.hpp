@@ -18,6 +18,16 @@
 ///   the thesis' feasibility problem). A round that stalls infeasible updates λ ← λ + μ c,
 ///   λ ← max(0, λ − μ g) and grows μ when the violation fell by less than 4×; a round that was
 ///   only cut short by its iteration cap continues unchanged.
+/// - The visibility cost (thesis eq. 5.2, options.visibility enabled, features given): once an
+///   iterate is feasible, the solve goes on minimising ½Σr² of the visibility residuals
+///   (visibility_cost.hpp) plus the augmented Lagrangian, with fresh multipliers and
+///   μ ≥ kVisibilityMu, updating λ ← λ + μc after each round (the first-order update of a
+///   problem with a cost). A round that ends infeasible is followed by a feasibility
+///   restoration: a zero-cost round (multipliers zero, the cost residuals off) that stops at
+///   the first feasible iterate. Every feasible iterate met is compared on Σσ; the best is
+///   the result, so a plan with the cost is never less visible than the first feasible point
+///   and always meets the same tolerances. visibility.max_iterations caps the cost steps
+///   (5 = the thesis' SNOPT cap); a round that improves Σσ by less than 1e-6 relative ends it.
 /// - Bounds as residuals, not parameter bounds: LM projects a step that crosses a parameter
 ///   bound without its model knowing, which stalled convergence whenever a bound was active
 ///   (docs/benchmarks.md, solver tuning). Parameter bounds remain, widened
@@ -68,6 +78,9 @@ struct TranscriptionProblem {
   double guide_duration_s = 0.0;  ///< cold-start duration N h; 0 = |p_f − p_i| / |v_i|
   const mapping::DistanceField2D* field = nullptr;  ///< d(p) of the walls; null = open space
   bool at_goal = false;  ///< x_f is the mission goal: the final box is options.goal_box, not final_box
+  /// Features l_i of eq. 5.2 (world frame, newest first); used when options.visibility is
+  /// enabled, the first visibility.max_features of them.
+  std::vector<Eigen::Vector3d> features_W;
 };
 
 struct TranscriptionStats {
@@ -80,6 +93,14 @@ struct TranscriptionStats {
   double h_s = 0.0;           ///< knot spacing of the result
   bool warm_started = false;  ///< seeded from a previous solution
   bool hit_time_cap = false;  ///< max_solve_ms ended the solve (only with a clock)
+  /// The visibility cost (options.visibility enabled): features in the cost, Σ_k Σ_i σ over
+  /// knots 1..N of the first feasible iterate and of the result, and the iterations spent
+  /// on the cost after the first feasible iterate (cost steps; restorations are in
+  /// `iterations` only).
+  int features = 0;
+  double visibility_first_feasible = 0.0;
+  double visibility = 0.0;
+  int visibility_iterations = 0;
   std::string message;        ///< why it is infeasible (empty when feasible)
 };
 

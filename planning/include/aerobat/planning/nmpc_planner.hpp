@@ -184,6 +184,10 @@ struct PlanRequest {
   /// trajectory stays where the sensor has seen free space (thesis §6.4.1). The RRT keeps
   /// `map`'s field. Null: `map`'s field throughout. Must outlive plan().
   const mapping::DistanceField2D* known_field = nullptr;
+  /// Features of the visibility cost (world frame, newest first; transcription.visibility):
+  /// null or empty = none, and the cost has nothing to add. Copied into PlanResult::problem
+  /// whether the cost is on or not (recorded problems replay both ways).
+  std::shared_ptr<const std::vector<Eigen::Vector3d>> features;
   /// The clock the wall-clock caps run on (rrt_time_cap_ms, max_solve_ms, the best-of-N
   /// budget): real time passes one; null (lockstep) = no wall-clock caps, only iteration caps.
   const core::WallClock* budget_clock = nullptr;

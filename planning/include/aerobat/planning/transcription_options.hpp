@@ -13,6 +13,7 @@
 
 #include "aerobat/core/config.hpp"
 #include "aerobat/core/vehicle_state.hpp"
+#include "aerobat/planning/visibility_options.hpp"
 
 namespace aerobat::planning {
 
@@ -67,6 +68,9 @@ struct TranscriptionOptions {
   int al_rounds = 4;        ///< augmented-Lagrangian rounds
   double max_solve_ms = 0.0;  ///< wall-clock cap on one solve; 0 = none; applies only with a clock (lockstep passes none)
   bool warm_start = true;     ///< seed from the previous solution shifted in time
+  /// The perception-aware cost of thesis eq. 5.2 (off by default: the feasibility problem of
+  /// eq. 4.1–4.2). planner.visibility {…} or the shorthand planner.visibility_cost: W.
+  VisibilityOptions visibility;
 
   // Code defaults, not in the YAML (documented for tests and benchmarks):
   /// Defect scaling: a unit scaled defect is 0.1 m, 0.1 rad, 0.1 rad, 0.2 N, 1 m/s, 1 rad/s.
@@ -86,7 +90,8 @@ struct TranscriptionOptions {
   /// Read this struct's keys from the mission's `planner:` node, validating each with a
   /// ConfigError naming file and key: knots, h_min_s, h_max_s, final_box, goal_final_box (16 numbers each),
   /// initial_box (16), obstacle_radius_m, floor_m, ceiling_m, defect_tolerance,
-  /// obstacle_tolerance_m, max_iterations, al_rounds, max_solve_ms, warm_start.
+  /// obstacle_tolerance_m, max_iterations, al_rounds, max_solve_ms, warm_start, and
+  /// visibility / visibility_cost (VisibilityOptions::fromConfig).
   /// Other planner keys are left to their readers (PlanningOptions, NmpcOptions).
   static TranscriptionOptions fromConfig(const core::ConfigNode& planner);
 

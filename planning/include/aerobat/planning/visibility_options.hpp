@@ -17,8 +17,18 @@ struct VisibilityOptions {
   double theta_max_rad = 0.75;  ///< θ_max of eq. 5.1, in (0, π]
   double window_s = 0.2;        ///< features observed within this long before the plan, s
   int max_features = 64;        ///< at most this many features per knot's cost
+  /// Solver iterations spent on the cost after the first feasible iterate (all of them:
+  /// cost steps and feasibility restorations). The thesis ran SNOPT capped at 5 major
+  /// iterations; 5 reproduces that cap.
+  int max_iterations = 60;
+  /// The timing hold: while the cost is optimised, h stays that of the first feasible iterate
+  /// and each knot's forward speed v_B,x within ± this of its value there (m/s); 0 = off, the
+  /// plain eq. 5.2. Without it the cost's optimum lingers where the features are in view and
+  /// sprints to the end box (docs/perception.md), and receding-horizon flight drifts in speed.
+  double speed_band_mps = 0.25;
 
-  /// Read `planner.visibility.{enabled, weight, theta_max_rad, window_s, max_features}`, or
+  /// Read `planner.visibility.{enabled, weight, theta_max_rad, window_s, max_features,
+  /// max_iterations, speed_band_mps}`, or
   /// the shorthand `planner.visibility_cost: W` (W ≥ 0; W > 0 means {enabled: true,
   /// weight: W}, W = 0 means off, so `--vary planner.visibility_cost=0,1` sweeps it). Giving
   /// both forms is a ConfigError naming both keys; every value is validated with a
