@@ -217,10 +217,11 @@ void DirectTranscription::Impl::improveVisibility(const std::function<double()>&
     so.callbacks.push_back(cb);
     ceres::Solver::Summary summary;
     ceres::Solve(so, problem_.get(), &summary);
-    const int used = std::max(0, summary.num_successful_steps) + std::max(0, summary.num_unsuccessful_steps);
-    st.iterations += used;
+    // `iterations` counts as the feasibility phase does (Ceres' steps, its initial evaluation
+    // included); the cost's budget counts LM iterations proper.
+    st.iterations += std::max(0, summary.num_successful_steps) + std::max(0, summary.num_unsuccessful_steps);
     ++st.al_rounds;
-    return used;
+    return summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
   };
   double time_left = 0.0;
   // The timing hold (speed_band_mps > 0): h fixed, each knot's forward speed within the band
@@ -242,10 +243,7 @@ void DirectTranscription::Impl::improveVisibility(const std::function<double()>&
     vis_.active = true;
     const int used = run(std::min(budget, options_.max_iterations), &best, time_left);
     vis_.active = false;
-    if (used < 0) {
-      st.hit_time_cap = true;
-      break;
-    }
+    if (used < 0) break;  // out of time (the cost phase's cap or the solve's)
     budget -= used;
     st.visibility_iterations += used;
     const detail::ConstraintMeasure m = measure();
@@ -261,10 +259,7 @@ void DirectTranscription::Impl::improveVisibility(const std::function<double()>&
       al_.reset(n_, cost_al.mu);
       const int restored = run(options_.max_iterations, &stop, time_left);
       al_ = cost_al;
-      if (restored < 0) {
-        st.hit_time_cap = true;
-        break;
-      }
+      if (restored < 0) break;
       best.offer();
     }
     if (used == 0 || !(best.best() > before + kVisibilityMinGain * std::max(1.0, before))) break;
@@ -438,10 +433,15 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
     vis_.features_W.assign(problem.features_W.begin(), problem.features_W.begin() + static_cast<std::ptrdiff_t>(keep));
     st.features = static_cast<int>(keep);
     if (feasible(m) && keep > 0 && options_.visibility.max_iterations > 0 && !st.hit_time_cap) {
+      // With a clock: the solve's cap and the cost phase's own (visibility.max_ms from here).
+      const double phase_start_ms = elapsedMs();
+      const bool vis_capped = clock != nullptr && options_.visibility.max_ms > 0.0;
       const auto remaining_s = [&]() -> double {
-        if (!capped) return 0.0;  // 0 = no Ceres time limit
-        const double left = (options_.max_solve_ms - elapsedMs()) * 1e-3;
-        return left > 0.0 ? left : -1.0;
+        if (!capped && !vis_capped) return 0.0;  // 0 = no Ceres time limit
+        double left_ms = std::numeric_limits<double>::infinity();
+        if (capped) left_ms = options_.max_solve_ms - elapsedMs();
+        if (vis_capped) left_ms = std::min(left_ms, options_.visibility.max_ms - (elapsedMs() - phase_start_ms));
+        return left_ms > 0.0 ? left_ms * 1e-3 : -1.0;
       };
       improveVisibility(remaining_s, st);
       m = measure();

@@ -46,6 +46,7 @@ VisibilityOptions VisibilityOptions::fromConfig(const core::ConfigNode& planner)
   o.window_s = v.getNumber("window_s", d.window_s, 0.0, kMaxWindowS);
   o.max_features = static_cast<int>(v.getInt("max_features", d.max_features, 1, kMaxFeatures));
   o.max_iterations = static_cast<int>(v.getInt("max_iterations", d.max_iterations, 0, kMaxIterations));
+  o.max_ms = v.getNumber("max_ms", d.max_ms, 0.0, 60'000.0);
   o.speed_band_mps = v.getNumber("speed_band_mps", d.speed_band_mps, 0.0, 100.0);
   return o;
 }
@@ -58,6 +59,7 @@ void VisibilityOptions::validate() const {
   if (max_features < 1 || max_features > kMaxFeatures) fail("max_features must be in [1, 4096]");
   if (max_iterations < 0 || max_iterations > kMaxIterations) fail("max_iterations must be in [0, 10000]");
   if (!(speed_band_mps >= 0.0 && speed_band_mps <= 100.0)) fail("speed_band_mps must be in [0, 100]");
+  if (!(max_ms >= 0.0 && max_ms <= 60'000.0)) fail("max_ms must be in [0, 60000]");
 }
 
 std::string VisibilityOptions::describe() const {
@@ -69,7 +71,7 @@ std::string VisibilityOptions::describe() const {
   }
   os << "on, weight " << weight << ", theta_max " << theta_max_rad << " rad, features of the last " << window_s
      << " s, at most " << max_features << " per knot, " << max_iterations
-     << " iterations after the first feasible one, timing hold ";
+     << " iterations after the first feasible one (real time: at most " << max_ms << " ms), timing hold ";
   if (speed_band_mps > 0.0) {
     os << "+-" << speed_band_mps << " m/s\n";
   } else {

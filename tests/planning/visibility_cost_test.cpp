@@ -247,7 +247,8 @@ TEST(VisibilityOptions, DefaultsAreOffAndTheIssueFigures) {
   EXPECT_EQ(o.theta_max_rad, 0.75);
   EXPECT_EQ(o.window_s, 0.2);
   EXPECT_EQ(o.max_features, 64);
-  EXPECT_EQ(o.max_iterations, 60);
+  EXPECT_EQ(o.max_iterations, 15);
+  EXPECT_EQ(o.max_ms, 20.0);
   EXPECT_EQ(o.speed_band_mps, 0.25);
   EXPECT_NO_THROW(o.validate());
   EXPECT_NE(o.describe().find("off"), std::string::npos);
@@ -256,13 +257,14 @@ TEST(VisibilityOptions, DefaultsAreOffAndTheIssueFigures) {
 TEST(VisibilityOptions, ReadsTheGroupAndTheShorthand) {
   const VisibilityOptions g = VisibilityOptions::fromConfig(planner(
       "planner: {visibility: {enabled: true, weight: 3, theta_max_rad: 0.5, window_s: 0.5, max_features: 10, "
-      "max_iterations: 5, speed_band_mps: 0}}"));
+      "max_iterations: 5, max_ms: 0, speed_band_mps: 0}}"));
   EXPECT_TRUE(g.enabled);
   EXPECT_EQ(g.weight, 3.0);
   EXPECT_EQ(g.theta_max_rad, 0.5);
   EXPECT_EQ(g.window_s, 0.5);
   EXPECT_EQ(g.max_features, 10);
   EXPECT_EQ(g.max_iterations, 5);
+  EXPECT_EQ(g.max_ms, 0.0);
   EXPECT_EQ(g.speed_band_mps, 0.0);
   EXPECT_NE(g.describe().find("weight 3"), std::string::npos);
   EXPECT_NE(g.describe().find("timing hold off"), std::string::npos);
@@ -288,6 +290,7 @@ TEST(VisibilityOptions, RejectsBadValuesNamingFileAndKey) {
       {"planner: {visibility: {max_features: 0}}", "planner.visibility.max_features"},
       {"planner: {visibility: {max_iterations: -1}}", "planner.visibility.max_iterations"},
       {"planner: {visibility: {speed_band_mps: -0.1}}", "planner.visibility.speed_band_mps"},
+      {"planner: {visibility: {max_ms: -1}}", "planner.visibility.max_ms"},
       {"planner: {visibility: {enabled: maybe}}", "planner.visibility.enabled"},
       {"planner: {visibility: 1}", "planner.visibility"},
   };

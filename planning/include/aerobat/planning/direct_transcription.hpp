@@ -28,6 +28,10 @@
 ///   the result, so a plan with the cost is never less visible than the first feasible point
 ///   and always meets the same tolerances. visibility.max_iterations caps the cost steps
 ///   (5 = the thesis' SNOPT cap); a round that improves Σσ by less than 1e-6 relative ends it.
+///   With a clock, visibility.max_ms caps the cost phase's wall time too (real time: the
+///   plan keeps its deadline; the best feasible iterate so far is the result). With the timing
+///   hold (visibility.speed_band_mps > 0) h is held and each knot's v_B,x kept within the
+///   band of the first feasible iterate's.
 /// - Bounds as residuals, not parameter bounds: LM projects a step that crosses a parameter
 ///   bound without its model knowing, which stalled convergence whenever a bound was active
 ///   (docs/benchmarks.md, solver tuning). Parameter bounds remain, widened

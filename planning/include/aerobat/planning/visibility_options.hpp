@@ -20,7 +20,10 @@ struct VisibilityOptions {
   /// Solver iterations spent on the cost after the first feasible iterate (all of them:
   /// cost steps and feasibility restorations). The thesis ran SNOPT capped at 5 major
   /// iterations; 5 reproduces that cap.
-  int max_iterations = 60;
+  int max_iterations = 15;
+  /// Wall-clock cap on the cost phase, ms; applies only with a clock (real time), like
+  /// max_solve_ms; 0 = none. Lockstep ends the phase on max_iterations alone.
+  double max_ms = 20.0;
   /// The timing hold: while the cost is optimised, h stays that of the first feasible iterate
   /// and each knot's forward speed v_B,x within ± this of its value there (m/s); 0 = off, the
   /// plain eq. 5.2. Without it the cost's optimum lingers where the features are in view and
@@ -28,7 +31,7 @@ struct VisibilityOptions {
   double speed_band_mps = 0.25;
 
   /// Read `planner.visibility.{enabled, weight, theta_max_rad, window_s, max_features,
-  /// max_iterations, speed_band_mps}`, or
+  /// max_iterations, max_ms, speed_band_mps}`, or
   /// the shorthand `planner.visibility_cost: W` (W ≥ 0; W > 0 means {enabled: true,
   /// weight: W}, W = 0 means off, so `--vary planner.visibility_cost=0,1` sweeps it). Giving
   /// both forms is a ConfigError naming both keys; every value is validated with a
