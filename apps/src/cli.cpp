@@ -150,6 +150,9 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
       r.seed = static_cast<unsigned long>(toLong(a, c.value(a), 0, kMaxSeed));
     } else if (a == "--out") {
       r.out_dir = outDir(c, a);
+    } else if (a == "--record-problems") {
+      r.record_problems = c.value(a);
+      if (r.record_problems.empty()) throw ConfigError(a + ": empty file name");
     } else if (a == "--set") {
       r.sets.push_back(c.value(a));
       checkSet(r.sets.back());
@@ -360,7 +363,7 @@ const char* usageText() {
 usage:
   aerobat run [MISSION.yaml] [--clock realtime|lockstep] [--seed N] [--out DIR]
               [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--no-dds] [--quiet]
-              [--print-wiring[=text|mermaid]]
+              [--record-problems FILE] [--print-wiring[=text|mermaid]]
   aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
               [--jobs J] [--seed N] --out DIR
               [--backend local|slurm] [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-arg ARG]...
@@ -376,6 +379,8 @@ the start; summary.json, timing.csv, map.bt, report.svg at the end). A run stopp
 SIGTERM, SIGHUP or SIGQUIT writes its outputs and exits 128 + the signal (130, 143, 129, 131).
 `summarize DIR` rebuilds DIR/summary.json from a run that died before writing it (outcome
 `incomplete` unless its events say how it ended).
+`run --record-problems FILE` writes every planning problem of the flight (JSON Lines) for
+replay by tests and benchmarks.
 `campaign --backend slurm` submits the runs as Slurm job arrays (one run per array task) and
 waits for them; `--resume DIR` collects such a campaign after its submitting process died, and
 `--rerun-missing` submits again the runs that left no result.
