@@ -12,6 +12,9 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "aerobat/apps/problem_log.hpp"
 
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/run_command.hpp"
@@ -73,6 +76,53 @@ TEST(RunCommand, LockstepFlightWritesEveryOutput) {
   const std::string csv = readFile(out / "trajectory.csv");
   const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;  // minus the header
   EXPECT_EQ(rows, std::lround(flight_s * 100.0) + 1);
+}
+
+// The perception and estimation figures (issue #17) of a run on S-UKF-LG with the visibility
+// cost, and the problems it records.
+TEST(RunCommand, PerceptionFiguresAndRecordedProblemsOfAUkfRunWithTheCost) {
+  const auto out = std::filesystem::path(::testing::TempDir()) / "run_perception";
+  std::filesystem::remove_all(out);
+  const auto problems = std::filesystem::path(::testing::TempDir()) / "run_perception_problems.jsonl";
+  const ProcResult r = runExe("run " + hallway() + " --clock lockstep --quiet --no-dds --out " + out.string() +
+                              " --record-problems " + problems.string() +
+                              " --set time_limit_s=3 --set estimator=ukf --set planner.visibility_cost=1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node s = YAML::LoadFile((out / "summary.json").string());
+  // 30 Hz camera over 3 s, each frame with tracked features well inside the cone.
+  EXPECT_GE(s["perception"]["frames"].as<int>(), 80);
+  EXPECT_GT(s["perception"]["features_tracked_mean"].as<double>(), 50.0);
+  EXPECT_GT(s["perception"]["visibility_mean"].as<double>(), 5.0);
+  EXPECT_LT(s["perception"]["visibility_mean"].as<double>(), s["perception"]["features_tracked_mean"].as<double>());
+  const YAML::Node e = s["estimation"];
+  EXPECT_GT(e["position_cov_trace_mean_m2"].as<double>(), 0.0);
+  EXPECT_GT(e["position_cov_trace_final_m2"].as<double>(), 0.0);
+  EXPECT_GT(e["nees_position_per_dof"].as<double>(), 0.0);
+  EXPECT_GT(e["nees_attitude_per_dof"].as<double>(), 0.0);
+  EXPECT_GT(e["position_error_mean_m"].as<double>(), 0.0);
+  EXPECT_LE(e["position_error_mean_m"].as<double>(), e["position_rmse_m"].as<double>() + 1e-12);
+  EXPECT_GT(s["planner"]["plan_visibility_mean"].as<double>(), 0.0);
+  // trajectory.csv and plans.csv carry the new columns; the plans say what the cost did.
+  const std::string traj = readFile(out / "trajectory.csv");
+  EXPECT_NE(traj.substr(0, traj.find('\n')).find(",visibility,features_tracked"), std::string::npos);
+  std::istringstream plans(readFile(out / "plans.csv"));
+  std::string header, row;
+  std::getline(plans, header);
+  EXPECT_NE(header.find("features,visibility_first_feasible,visibility,visibility_iterations"), std::string::npos);
+  int with_features = 0;
+  while (std::getline(plans, row)) {
+    std::vector<std::string> f;
+    std::stringstream ss(row);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 4u);
+    if (std::stoi(f[f.size() - 4]) == 0) continue;
+    ++with_features;
+    EXPECT_GE(std::stod(f[f.size() - 2]), std::stod(f[f.size() - 3])) << "the plan is never less visible: " << row;
+  }
+  EXPECT_GT(with_features, 5);
+  const ProblemLog log = readProblemLog(problems);
+  EXPECT_GT(log.problems.size(), 5u);
+  EXPECT_EQ(log.sets.size(), 3u);
 }
 
 TEST(RunCommand, LockstepIsBitIdenticalForOneSeed) {
