@@ -12,6 +12,7 @@ PACKAGES=(
   libzstd-dev liblz4-dev zlib1g-dev
   clang-format
   clang libclang-rt-14-dev   # make fuzz: clang and its libFuzzer + sanitizer runtimes (tests/fuzz/)
+  slurm-wlm munge
 )
 
 missing=()

@@ -23,7 +23,9 @@ using namespace aerobat::apps;
 struct NamesFiles {
   bool operator()(const HelpArgs&) const { return true; }
   bool operator()(const RunArgs& a) const { return !a.mission.empty(); }
-  bool operator()(const CampaignArgs& a) const { return !a.mission.empty() && !a.out_dir.empty(); }
+  bool operator()(const CampaignArgs& a) const {
+    return !a.resume_dir.empty() || (!a.mission.empty() && !a.out_dir.empty());
+  }
   bool operator()(const MonitorArgs&) const { return true; }
   bool operator()(const RenderArgs& a) const { return !a.world.empty(); }
   bool operator()(const TrimArgs& a) const { return !a.airframe.empty(); }
