@@ -105,7 +105,8 @@ World World::fromConfig(const ConfigNode& cfg) {
   const double wall_height = requireNumber(cfg, "wall_height", 0.1, 100.0, "metres from floor to ceiling");
   (void)cfg.get<std::string>("description", "");
 
-  if (!std::filesystem::is_regular_file(image_path)) {
+  std::error_code ec;  // a name the OS refuses (too long, a symlink loop) is not found either
+  if (!std::filesystem::is_regular_file(image_path, ec)) {
     cfg.fail("image", "image file '" + image_path.string() + "' not found");
   }
   PgmImage img;

@@ -124,6 +124,10 @@ TEST(World, ConfigErrorsNameFileAndKey) {
   TempDir dir;
   const std::string file = "box.yaml";
   expectLoadError(writeBoxWorld(dir, boxYaml("wall_height: 3\n", "nowhere.pgm")), {file, "image", "nowhere.pgm", "not found"});
+  // Found by the world fuzz target (tests/fuzz/regressions/world/image_name_too_long.bin): a
+  // name the OS refuses threw std::filesystem's "File name too long" (exit 1, no file named).
+  expectLoadError(writeBoxWorld(dir, boxYaml("wall_height: 3\n", std::string(300, 'm') + ".pgm")),
+                  {file, "image", "mmm.pgm", "not found"});
   expectLoadError(writeBoxWorld(dir, "image: box.pgm\norigin: [0, 0, 0]\nwall_height: 3\n"),
                   {file, "resolution", "missing"});
   {
