@@ -50,6 +50,13 @@ void EstimationTask::onFrame(const estimation::FeatureFrame& frame, const estima
   new_features_ = true;
 }
 
+void EstimationTask::feedLandmarks(const estimation::NavState* truth) {
+  for (FeatureFramePtr* f = ports_.landmarks.front(); f != nullptr; f = ports_.landmarks.front()) {
+    if (*f) onFrame(**f, truth != nullptr ? *truth : estimator_->stateAt((*f)->header.t_sample_ns));
+    ports_.landmarks.pop();
+  }
+}
+
 void EstimationTask::handleDivergence(core::TimeNs t_release_ns) {
   const estimation::EstimatorStatus st = estimator_->status();
   ++divergences_;
@@ -76,12 +83,8 @@ void EstimationTask::step(core::TimeNs t_release_ns) {
     pending_.header.t_sample_ns = t.header.t_sample_ns;
     ports_.imu.drain();  // the pass-through uses no sensor
     ports_.frames.drain();
-    // The landmark camera's frames, seen from the true state.
-    const estimation::NavState nav = estimation::navStateFrom(t.x, t.header.t_sample_ns);
-    for (FeatureFramePtr* f = ports_.landmarks.front(); f != nullptr; f = ports_.landmarks.front()) {
-      if (*f) onFrame(**f, nav);
-      ports_.landmarks.pop();
-    }
+    const estimation::NavState truth_nav = estimation::navStateFrom(t.x, t.header.t_sample_ns);
+    feedLandmarks(&truth_nav);
   } else {
     if (!initialised_) {
       // Like the thesis, the filter starts from the known initial state.
@@ -89,11 +92,7 @@ void EstimationTask::step(core::TimeNs t_release_ns) {
       initialised_ = true;
     }
     feedSensors(t_release_ns);
-    // The landmark camera's frames (estimators without a front end), seen from the estimate.
-    for (FeatureFramePtr* f = ports_.landmarks.front(); f != nullptr; f = ports_.landmarks.front()) {
-      if (*f) onFrame(**f, estimator_->stateAt((*f)->header.t_sample_ns));
-      ports_.landmarks.pop();
-    }
+    feedLandmarks(nullptr);
     // Propagated to the release (held past the newest sample if the sim's is not in yet).
     const estimation::NavState nav = estimator_->stateAt(t_release_ns);
     pending_.x = t.x;  // actuator entries: servo feedback

@@ -54,6 +54,30 @@ std::shared_ptr<PlanRecord> PlanningTask::record(const planning::PlanResult& res
   return rec;
 }
 
+std::shared_ptr<RecordedProblem> PlanningTask::recordedProblem(const planning::PlanResult& result,
+                                                               const MapPtr& planning_map, bool known_space,
+                                                               const EstimateMsg& est, core::TimeNs t_plan_ns) const {
+  auto rp = std::make_shared<RecordedProblem>();
+  rp->seq = result.seq;
+  rp->t_plan_ns = t_plan_ns;
+  rp->problem = result.problem;
+  if (known_space) {
+    rp->grid = {map_, &map_->grid()};  // aliases the snapshot
+    rp->unknown = mapping::UnknownPolicy::kOccupied;
+    rp->known_space = true;
+    rp->footprint_p_W = est.x.segment<2>(core::sx::kPos);
+    rp->footprint_m = o_.nmpc.known_space_footprint_m;
+  } else {
+    rp->grid = {planning_map, &planning_map->grid()};
+    rp->unknown = planning_map->distanceField().unknownPolicy();
+  }
+  if (result.transcription.warm_started && last_) rp->warm_start = last_->trajectory;
+  rp->feasible = result.trajectory.feasible;
+  rp->iterations = result.transcription.iterations;
+  rp->visibility = result.transcription.visibility;
+  return rp;
+}
+
 void PlanningTask::step(core::TimeNs t_release_ns) {
   ++cycle_;
   MapPtr map;
@@ -96,25 +120,7 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   auto result = std::make_unique<planning::PlanResult>(planner_.plan(req));
   pending_record_ = record(*result, est.value);
   if (o_.record_problems && result->transcription.al_rounds > 0) {
-    auto rp = std::make_shared<RecordedProblem>();
-    rp->seq = result->seq;
-    rp->t_plan_ns = t_release_ns;
-    rp->problem = result->problem;
-    if (known_field) {
-      rp->grid = {map_, &map_->grid()};  // aliases the snapshot
-      rp->unknown = mapping::UnknownPolicy::kOccupied;
-      rp->known_space = true;
-      rp->footprint_p_W = est.value.x.segment<2>(core::sx::kPos);
-      rp->footprint_m = o_.nmpc.known_space_footprint_m;
-    } else {
-      rp->grid = {planning_map, &planning_map->grid()};
-      rp->unknown = planning_map->distanceField().unknownPolicy();
-    }
-    if (result->transcription.warm_started && last_) rp->warm_start = last_->trajectory;
-    rp->feasible = result->trajectory.feasible;
-    rp->iterations = result->transcription.iterations;
-    rp->visibility = result->transcription.visibility;
-    pending_record_->problem = std::move(rp);
+    pending_record_->problem = recordedProblem(*result, planning_map, known_field.has_value(), est.value, t_release_ns);
   }
   if (result->feasible) {
     tracked_ = result->trajectory;

@@ -57,10 +57,7 @@ class DirectTranscription::Impl final : public ceres::EvaluationCallback {
     shared_.inv_scale = options_.defect_scale.cwiseInverse();
     shared_.inv_obstacle_scale = 1.0 / options_.obstacle_scale_m;
     shared_.hinge_eps = options_.hinge_smoothing;
-    if (options_.visibility.enabled) {
-      vis_.shape = VisibilityShape::from(options_.visibility);
-      shared_.visibility = &vis_;
-    }
+    if (options_.visibility.enabled) shared_.visibility = &vis_;
     bounds_.inv_scale = boundInvScale(shared_.inv_scale);
     al_.reset(n_, options_.mu_initial);
     buildProblem();
@@ -97,7 +94,7 @@ class DirectTranscription::Impl final : public ceres::EvaluationCallback {
   /// Σ_k Σ_i σ over knots 1..N at the current parameters.
   [[nodiscard]] double visibilitySum() const {
     double s = 0.0;
-    for (int k = 1; k <= n_; ++k) s += vis_.sum(z_[static_cast<std::size_t>(k)]);
+    for (int k = 1; k <= n_; ++k) s += vis_.cost.visibilitySum(z_[static_cast<std::size_t>(k)].head<kX>());
     return s;
   }
   /// The visibility rounds (see the header), from a feasible iterate; leaves the best
@@ -209,8 +206,8 @@ void DirectTranscription::Impl::improveVisibility(const std::function<double()>&
   al_.reset(n_, std::max(al_.mu, kVisibilityMu));
   double previous = std::numeric_limits<double>::infinity();
   int budget = options_.visibility.max_iterations;
-  const auto run = [&](int max_iterations, ceres::IterationCallback* cb, double& time_left) {
-    time_left = remaining_s();
+  const auto run = [&](int max_iterations, ceres::IterationCallback* cb) {
+    const double time_left = remaining_s();
     if (time_left < 0.0) return -1;
     ceres::Solver::Options so = solverOptions(time_left);
     so.max_num_iterations = max_iterations;
@@ -223,7 +220,6 @@ void DirectTranscription::Impl::improveVisibility(const std::function<double()>&
     ++st.al_rounds;
     return summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
   };
-  double time_left = 0.0;
   // The timing hold (speed_band_mps > 0): h fixed, each knot's forward speed within the band
   // around the first feasible iterate's, as soft bounds like the others (so `feasible` and
   // the restorations respect them).
@@ -241,7 +237,7 @@ void DirectTranscription::Impl::improveVisibility(const std::function<double()>&
   while (budget > 0) {
     const double before = best.best();
     vis_.active = true;
-    const int used = run(std::min(budget, options_.max_iterations), &best, time_left);
+    const int used = run(std::min(budget, options_.max_iterations), &best);
     vis_.active = false;
     if (used < 0) break;  // out of time (the cost phase's cap or the solve's)
     budget -= used;
@@ -257,7 +253,7 @@ void DirectTranscription::Impl::improveVisibility(const std::function<double()>&
       // iterate, which `best` then weighs.
       const detail::AlState cost_al = al_;
       al_.reset(n_, cost_al.mu);
-      const int restored = run(options_.max_iterations, &stop, time_left);
+      const int restored = run(options_.max_iterations, &stop);
       al_ = cost_al;
       if (restored < 0) break;
       best.offer();
@@ -429,10 +425,9 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   }
 
   if (shared_.visibility != nullptr) {
-    const auto keep = std::min(problem.features_W.size(), static_cast<std::size_t>(options_.visibility.max_features));
-    vis_.features_W.assign(problem.features_W.begin(), problem.features_W.begin() + static_cast<std::ptrdiff_t>(keep));
-    st.features = static_cast<int>(keep);
-    if (feasible(m) && keep > 0 && options_.visibility.max_iterations > 0 && !st.hit_time_cap) {
+    vis_.cost = VisibilityCost(problem.features_W, options_.visibility);  // keeps the first max_features
+    st.features = vis_.cost.numResiduals();
+    if (feasible(m) && st.features > 0 && options_.visibility.max_iterations > 0 && !st.hit_time_cap) {
       // With a clock: the solve's cap and the cost phase's own (visibility.max_ms from here).
       const double phase_start_ms = elapsedMs();
       const bool vis_capped = clock != nullptr && options_.visibility.max_ms > 0.0;

@@ -42,17 +42,7 @@ struct AlState {
 /// then pose exactly the zero-cost problem).
 struct VisibilityModel {
   bool active = false;
-  std::vector<Eigen::Vector3d> features_W;  ///< at most the residual blocks' size
-  VisibilityShape shape;
-
-  /// Σ_i σ(x, l_i) at one knot's block (position and yaw of its state part).
-  [[nodiscard]] double sum(const KnotVector& z) const {
-    const double* p = z.data() + core::sx::kPos;
-    const double yaw = z[core::sx::kEuler + 2];
-    double s = 0.0;
-    for (const auto& l : features_W) s += visibility(p, yaw, l, shape);
-    return s;
-  }
+  VisibilityCost cost{{}, VisibilityOptions{}};  ///< the solve's features (at most max_features) and shape
 };
 
 /// What the cost functions read.
@@ -238,9 +228,10 @@ class VisibilityKnotCost final : public ceres::CostFunction {
     const double* z = params[0];
     const Jet p[3] = {Jet(z[core::sx::kPos], 0), Jet(z[core::sx::kPos + 1], 1), Jet(z[core::sx::kPos + 2], 2)};
     const Jet yaw(z[core::sx::kEuler + 2], 3);
-    const int n = std::min(slots, static_cast<int>(v.features_W.size()));
+    const auto& features = v.cost.features();
+    const int n = std::min(slots, static_cast<int>(features.size()));
     for (int i = 0; i < n; ++i) {
-      const Jet r = visibilityResidual(p, yaw, v.features_W[static_cast<std::size_t>(i)], v.shape);
+      const Jet r = visibilityResidual(p, yaw, features[static_cast<std::size_t>(i)], v.cost.shape());
       residuals[i] = r.a;
       if (J != nullptr) {
         double* row = J + static_cast<std::ptrdiff_t>(i) * kZ;

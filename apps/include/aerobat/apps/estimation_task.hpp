@@ -66,6 +66,9 @@ class EstimationTask final : public middleware::Task {
   /// Count a frame's perception figures; add its features to the window (features port) as
   /// seen from the estimate `at_frame`.
   void onFrame(const estimation::FeatureFrame& frame, const estimation::NavState& at_frame);
+  /// The landmark camera's queued frames (estimators without a front end), seen from `truth`
+  /// (the pass-through) or, when null, from the estimate at each frame's time.
+  void feedLandmarks(const estimation::NavState* truth);
 
   Ports ports_;
   std::unique_ptr<estimation::Estimator> estimator_;  ///< null for truth

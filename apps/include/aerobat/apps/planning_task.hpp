@@ -73,6 +73,11 @@ class PlanningTask final : public middleware::Task {
   [[nodiscard]] MapPtr predictedMap(const EstimateMsg& estimate, core::TimeNs t_now_ns);
   /// What the cycle did, for telemetry.
   [[nodiscard]] std::shared_ptr<PlanRecord> record(const planning::PlanResult& result, const EstimateMsg& est) const;
+  /// The cycle's problem and its field's source, for --record-problems (before last_ moves on:
+  /// its trajectory was the warm start).
+  [[nodiscard]] std::shared_ptr<RecordedProblem> recordedProblem(const planning::PlanResult& result,
+                                                                 const MapPtr& planning_map, bool known_space,
+                                                                 const EstimateMsg& est, core::TimeNs t_plan_ns) const;
 
   Options o_;
   Ports ports_;
