@@ -243,6 +243,10 @@ void makeCampaignRunDir(const std::filesystem::path& out, const std::filesystem:
 std::vector<std::string> campaignRunArguments(const CampaignArgs& args, const CampaignCell& cell, const CampaignJob& job) {
   std::vector<std::string> a = {"aerobat", "run", args.mission, "--clock", "lockstep", "--seed",
                                 std::to_string(job.seed), "--out", job.dir.string(), "--quiet", "--no-dds"};
+  if (args.exec_time_measured) {
+    a.push_back("--exec-time");
+    a.push_back("measured");
+  }
   for (const auto& s : args.sets) {
     a.push_back("--set");
     a.push_back(s);

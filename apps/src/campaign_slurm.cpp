@@ -64,7 +64,8 @@ std::string recordText(const SlurmRecord& rec) {
                   {"out", a.out_dir},         {"cwd", rec.cwd},
                   {"exe", rec.exe},           {"slurm_partition", a.slurm_partition},
                   {"slurm_time", a.slurm_time}, {"slurm_args", a.slurm_args},
-                  {"jobs", a.jobs_given ? a.jobs : 0}, {"arrays", arrays}};
+                  {"jobs", a.jobs_given ? a.jobs : 0}, {"arrays", arrays},
+                  {"exec_time", a.exec_time_measured ? "measured" : "injected"}};
   return j.dump(1) + "\n";
 }
 
@@ -93,6 +94,7 @@ SlurmRecord loadRecord(const std::filesystem::path& dir) {
     a.slurm_time = j.at("slurm_time").get<std::string>();
     a.slurm_args = j.at("slurm_args").get<std::vector<std::string>>();
     a.jobs = j.at("jobs").get<long>();
+    a.exec_time_measured = j.value("exec_time", std::string("injected")) == "measured";
     a.jobs_given = a.jobs > 0;
     if (!a.jobs_given) a.jobs = 1;
     rec.cwd = j.at("cwd").get<std::string>();

@@ -142,6 +142,18 @@ OverrunInjection parseInjection(const std::string& text) {
   return inj;
 }
 
+namespace {
+
+/// `--exec-time injected|measured`: true for measured.
+bool execTimeMeasured(const std::string& v) {
+  if (v != "injected" && v != "measured") {
+    throw ConfigError("--exec-time: '" + v + "' is not allowed (allowed: injected, measured)");
+  }
+  return v == "measured";
+}
+
+}  // namespace
+
 RunArgs parseRunArgs(const std::vector<std::string>& args) {
   RunArgs r;
   ArgCursor c(args);
@@ -165,6 +177,8 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
       checkSet(r.sets.back());
     } else if (a == "--inject") {
       r.injections.push_back(parseInjection(c.value(a)));
+    } else if (a == "--exec-time") {
+      r.exec_time_measured = execTimeMeasured(c.value(a));
     } else if (a == "--no-dds") {
       r.no_dds = true;
     } else if (a == "--print-wiring" || a == "--print-wiring=text") {
@@ -185,6 +199,9 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
     } else {
       throw ConfigError("run: only one mission file may be given (got '" + r.mission + "' and '" + a + "')");
     }
+  }
+  if (r.exec_time_measured && r.clock != core::ClockKind::kLockstep) {
+    throw ConfigError("--exec-time measured: applies to --clock lockstep only (real time measures itself)");
   }
   return r;
 }
@@ -217,6 +234,8 @@ CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
     } else if (a == "--jobs") {
       r.jobs = toLong(a, c.value(a), 1, 64);
       r.jobs_given = true;
+    } else if (a == "--exec-time") {
+      r.exec_time_measured = execTimeMeasured(c.value(a));
     } else if (a == "--out") {
       r.out_dir = outDir(c, a);
     } else if (a == "--seed") {
@@ -249,7 +268,9 @@ CampaignArgs parseCampaignArgs(const std::vector<std::string>& args) {
     } else {
       throw ConfigError("campaign: only one mission file may be given");
     }
-    if (a == "--runs" || a == "--vary" || a == "--set" || a == "--out" || a == "--seed") given.push_back(a);
+    if (a == "--runs" || a == "--vary" || a == "--set" || a == "--out" || a == "--seed" || a == "--exec-time") {
+      given.push_back(a);
+    }
   }
   if (r.rerun_missing && r.resume_dir.empty()) throw ConfigError("campaign: --rerun-missing needs --resume DIR");
   if (!r.resume_dir.empty()) {
@@ -403,9 +424,9 @@ const char* usageText() {
 usage:
   aerobat run [MISSION.yaml] [--clock realtime|lockstep] [--seed N] [--out DIR]
               [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--no-dds] [--quiet]
-              [--record-problems FILE] [--print-wiring[=text|mermaid]]
+              [--record-problems FILE] [--print-wiring[=text|mermaid]] [--exec-time injected|measured]
   aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
-              [--jobs J] [--seed N] --out DIR
+              [--jobs J] [--seed N] [--exec-time injected|measured] --out DIR
               [--backend local|slurm] [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-arg ARG]...
   aerobat campaign --resume DIR [--rerun-missing] [--slurm-time HH:MM:SS] ...
   aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json] [--trace FILE]
@@ -421,6 +442,9 @@ SIGTERM, SIGHUP or SIGQUIT writes its outputs and exits 128 + the signal (130, 1
 `incomplete` unless its events say how it ended).
 `run --record-problems FILE` writes every planning problem of the flight (JSON Lines) for
 replay by tests and benchmarks.
+`--exec-time measured` (lockstep): each task's virtual execution time is the CPU time its
+step took here, so slow steps miss deadlines as in real time (not bit-identical; tasks sharing
+a CPU are not modelled). The default, `injected`, counts only `--inject` time.
 `campaign --backend slurm` submits the runs as Slurm job arrays (one run per array task) and
 waits for them; `--resume DIR` collects such a campaign after its submitting process died, and
 `--rerun-missing` submits again the runs that left no result.

@@ -72,7 +72,8 @@ void MappingTask::stepObserved() {
   if (inserted == 0) return;
   // The snapshot owns its copy of the slice (the mapper's grid changes with the next update).
   mapping::OccupancyGrid2D grid = mapper_->slice(o_.slice);
-  pending_ = mapping::MapSnapshot::build(std::move(grid), mapping::UnknownPolicy::kFree, t_newest_ns, ++seq_);
+  pending_ = mapping::MapSnapshot::build(std::move(grid), mapping::UnknownPolicy::kFree, t_newest_ns, ++seq_,
+                                         o_.snapshot_field);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (update_ms_.size() < update_ms_.capacity()) update_ms_.push_back(ms);
 }

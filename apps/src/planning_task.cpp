@@ -23,7 +23,7 @@ MapPtr PlanningTask::predictedMap(const EstimateMsg& estimate, core::TimeNs t_no
       mapping::predictionPoses(tracked_, {estimate.x, estimate.header.t_sample_ns}, t_now_ns, o_.prediction_s,
                                o_.predictor->sensorRateHz());
   (void)o_.predictor->predict(map_->grid(), poses, predicted_grid_);
-  return mapping::MapSnapshot::build(predicted_grid_, map_->distanceField().unknownPolicy(), map_->tSampleNs(),
+  return mapping::MapSnapshot::build(predicted_grid_, map_->unknownPolicy(), map_->tSampleNs(),
                                      ++predicted_seq_);
 }
 
@@ -69,7 +69,7 @@ std::shared_ptr<RecordedProblem> PlanningTask::recordedProblem(const planning::P
     rp->footprint_m = o_.nmpc.known_space_footprint_m;
   } else {
     rp->grid = {planning_map, &planning_map->grid()};
-    rp->unknown = planning_map->distanceField().unknownPolicy();
+    rp->unknown = planning_map->unknownPolicy();
   }
   if (result.transcription.warm_started && last_) rp->warm_start = last_->trajectory;
   rp->feasible = result.trajectory.feasible;

@@ -110,14 +110,24 @@ RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* lo
   // The planner's wall-clock caps run on this clock in real time. Virtual time passes none:
   // caps would make results depend on the machine's load; iteration caps alone end the
   // solves, so one seed gives bit-identical runs.
+  // With --exec-time measured the caps count the planning thread's CPU time, as the executor
+  // counts its execution time.
   const middleware::MonotonicClock wall_clock;
-  const core::WallClock* planning_budget = args.clock == core::ClockKind::kLockstep ? nullptr : &wall_clock;
+  const middleware::ThreadCpuClock cpu_clock;
+  const core::WallClock* planning_budget = nullptr;
+  if (args.clock == core::ClockKind::kRealtime) {
+    planning_budget = &wall_clock;
+  } else if (args.exec_time_measured) {
+    planning_budget = &cpu_clock;
+  }
   // OpenCV's parallel_for_ pool (KLT in the estimator's front end, StereoBM in mapping) would
   // spread each call over worker threads the runtime does not own: unpinned, not SCHED_FIFO,
   // landing on the core of the 100 Hz loop. Image work runs sequentially in the calling task's
   // thread instead (process-wide; bench_estimation measures both settings).
   cv::setNumThreads(0);
-  auto executor = middleware::makeExecutor(core::name(args.clock));
+  auto executor = middleware::makeExecutor(
+      core::name(args.clock), {},
+      args.exec_time_measured ? middleware::ExecTime::kMeasured : middleware::ExecTime::kInjected);
   std::string dds_status;
   bool dds_failed = false;
   auto dds = startDds(mission, args, dds_status, dds_failed);
@@ -128,7 +138,10 @@ RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* lo
                                    .quiet = args.quiet,
                                    .planning_budget = planning_budget,
                                    .recorder = recorder,
-                                   .record_problems = !args.record_problems.empty()});
+                                   .record_problems = !args.record_problems.empty(),
+                                   .snapshot_field = args.clock == core::ClockKind::kLockstep && !args.exec_time_measured
+                                                         ? mapping::FieldBuild::kOnFirstUse
+                                                         : mapping::FieldBuild::kNow});
   TelemetryTask& telemetry = *stack->telemetry;
   if (dds_failed) {
     core::Event e;
@@ -173,6 +186,7 @@ RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* lo
   s.mission = mission.name;
   s.seed = mission.seed;
   s.clock = args.clock;
+  s.exec_time_measured = args.exec_time_measured;
   Outcome o = sim.outcome();
   if (o == Outcome::kRunning) o = sig != 0 ? Outcome::kAborted : Outcome::kTimeout;
   s.outcome = o;

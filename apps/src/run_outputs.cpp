@@ -267,6 +267,7 @@ std::string summaryJson(const RunSummary& s) {
       .field("mission", s.mission)
       .field("seed", static_cast<unsigned long long>(s.seed))
       .field("clock", std::string(core::name(s.clock)))
+      .field("exec_time", s.clock == core::ClockKind::kRealtime ? "wall" : (s.exec_time_measured ? "measured" : "injected"))
       .field("outcome", std::string(core::name(s.outcome)))
       .field("success", s.success)
       .field("goal_distance_m", s.goal_distance_m)

@@ -66,8 +66,9 @@ SimTask::Options simOptions(const Mission& m) {
           .seed = m.seed};
 }
 
-MappingTask::Options mappingOptions(const Mission& m) {
+MappingTask::Options mappingOptions(const Mission& m, mapping::FieldBuild snapshot_field) {
   MappingTask::Options o;
+  o.snapshot_field = snapshot_field;
   o.map = m.map;
   o.sensor = m.sensor;
   o.mapping = m.mapping;
@@ -188,7 +189,7 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
       });
 
   s->mapping = std::make_unique<MappingTask>(
-      m.task("mapping"), mappingOptions(m),
+      m.task("mapping"), mappingOptions(m, env.snapshot_field),
       MappingTask::Ports{
           .estimate = w.reader(ch.estimate_to_mapping, "mapping"),
           .lidar = lidar_map ? w.reader(ch.lidar, "mapping") : ScanReader{},

@@ -62,6 +62,7 @@ bool LockstepExecutor::releaseCycle(Slot& s, Pending& p) {
   clock_.set(t_release);
   ++p.cycle;
   const core::TimeNs t0 = MonotonicClock::rawNs();
+  const core::TimeNs cpu0 = exec_time_ == ExecTime::kMeasured ? ThreadCpuClock::rawNs() : 0;
   try {
     s.task->step(t_release);
   } catch (...) {
@@ -71,6 +72,7 @@ bool LockstepExecutor::releaseCycle(Slot& s, Pending& p) {
   }
   p.measured_ns = MonotonicClock::rawNs() - t0;
   p.virtual_exec_ns = injectedExtraNs(s, p.cycle);
+  if (exec_time_ == ExecTime::kMeasured) p.virtual_exec_ns += ThreadCpuClock::rawNs() - cpu0;
   const core::TimeNs wait_ns = s.task->outputsAtRelease()
                                    ? p.virtual_exec_ns
                                    : std::max(s.task->config().deadline_ns, p.virtual_exec_ns);
@@ -91,10 +93,11 @@ bool LockstepExecutor::commitCycle(Slot& s, Pending& p) {
   }
   const core::TimeNs measured_ns = p.measured_ns + (MonotonicClock::rawNs() - t0);
   const core::TimeNs t_release = s.grid.releaseNs(p.index);
-  // Virtual execution: start at the release, end after the injected time.
-  p.index = completeCycle(s, p.cycle, p.index, t_release, t_release + p.virtual_exec_ns,
-                          measured_ns + p.virtual_exec_ns)
-                .index;
+  // Virtual execution: start at the release, end after the virtual execution time. The
+  // histogram gets the wall time plus the injected time, or (measured) the virtual time.
+  const core::TimeNs histogram_ns =
+      exec_time_ == ExecTime::kMeasured ? p.virtual_exec_ns : measured_ns + p.virtual_exec_ns;
+  p.index = completeCycle(s, p.cycle, p.index, t_release, t_release + p.virtual_exec_ns, histogram_ns).index;
   p.awaiting_commit = false;
   return ok;
 }

@@ -10,38 +10,48 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-/// 8-connected Dijkstra from `start` over the cells `passable(col, row)` accepts (the start
-/// cell itself always). `dist` gets metres per cell (infinity where not reached). `settled(i)`
-/// is called once per cell index as its distance becomes final; returning true stops the
-/// search there, leaving every distance settled so far exact (the rest are upper bounds or
-/// infinity).
-template <typename Passable, typename Settled>
-void dijkstra(const mapping::OccupancyGrid2D& grid, const mapping::CellIndex& start, Passable passable,
-              Settled settled, std::vector<float>& dist, std::vector<OpenCell>& open) {
+/// Per-cell passability of the two passes (FrontierChooser::passable_).
+constexpr std::uint8_t kPassD = 1;  ///< known free with clearance
+constexpr std::uint8_t kPassH = 2;  ///< not a known obstacle, with clearance
+
+/// 8-connected Dijkstra from `start` over the cells whose `passable` byte has `bit` (the
+/// start cell itself always). `dist` gets metres per cell (infinity where not reached).
+/// `settled(i)` is called once per cell index as its distance becomes final; returning true
+/// stops the search there, leaving every distance settled so far exact (the rest are upper
+/// bounds or infinity).
+///
+/// Two FIFO queues, one per step length (straight, diagonal), replace the heap: cells are
+/// expanded in non-decreasing distance, and d + step is monotone in d (also in float), so
+/// each queue receives its entries in sorted order and the smaller head is the global
+/// minimum. Each (distance, cell) pair is pushed at most once (only strict improvements are
+/// pushed), so `settled` sees a cell once.
+template <typename Settled>
+void dijkstra(const mapping::OccupancyGrid2D& grid, const mapping::CellIndex& start,
+              const std::vector<std::uint8_t>& passable, std::uint8_t bit, Settled settled, std::vector<float>& dist,
+              std::vector<OpenCell>& straight_q, std::vector<OpenCell>& diagonal_q) {
   const int w = grid.width();
+  const int h = grid.height();
   const double res = grid.resolution();
-  dist.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(grid.height()), kInf);
-  const auto idx = [w](int col, int row) {
-    return static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(col);
-  };
+  dist.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), kInf);
   if (!grid.contains(start)) return;
-  // A binary min-heap on a reused buffer (no allocation once it has grown).
-  open.clear();
-  const auto push = [&open](float d, std::size_t i) {
-    open.push_back({d, static_cast<std::uint32_t>(i)});
-    std::push_heap(open.begin(), open.end(), OpenCell::Later{});
-  };
-  dist[idx(start.col, start.row)] = 0.0F;
-  push(0.0F, idx(start.col, start.row));
+  straight_q.clear();
+  diagonal_q.clear();
+  std::size_t head_s = 0;
+  std::size_t head_d = 0;
+  const std::size_t i0 = static_cast<std::size_t>(start.row) * static_cast<std::size_t>(w) +
+                         static_cast<std::size_t>(start.col);
+  dist[i0] = 0.0F;
+  straight_q.push_back({0.0F, static_cast<std::uint32_t>(i0)});
   static constexpr int kDc[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDr[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const auto straight = static_cast<float>(res);
   const auto diag = static_cast<float>(res * std::sqrt(2.0));
-  while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), OpenCell::Later{});
-    const float d = open.back().d;
-    const std::size_t i = open.back().i;
-    open.pop_back();
+  while (head_s < straight_q.size() || head_d < diagonal_q.size()) {
+    const bool take_s = head_d >= diagonal_q.size() ||
+                        (head_s < straight_q.size() && !(diagonal_q[head_d].d < straight_q[head_s].d));
+    const OpenCell top = take_s ? straight_q[head_s++] : diagonal_q[head_d++];
+    const float d = top.d;
+    const std::size_t i = top.i;
     if (d > dist[i]) continue;
     if (settled(i)) return;
     const int col = static_cast<int>(i % static_cast<std::size_t>(w));
@@ -49,12 +59,13 @@ void dijkstra(const mapping::OccupancyGrid2D& grid, const mapping::CellIndex& st
     for (int k = 0; k < 8; ++k) {
       const int nc = col + kDc[k];
       const int nr = row + kDr[k];
-      if (!grid.contains(nc, nr) || !passable(nc, nr)) continue;
+      if (nc < 0 || nr < 0 || nc >= w || nr >= h) continue;
+      const std::size_t j = static_cast<std::size_t>(nr) * static_cast<std::size_t>(w) + static_cast<std::size_t>(nc);
+      if ((passable[j] & bit) == 0) continue;
       const float nd = d + (k < 4 ? straight : diag);
-      const std::size_t j = idx(nc, nr);
       if (nd < dist[j]) {
         dist[j] = nd;
-        push(nd, j);
+        (k < 4 ? straight_q : diagonal_q).push_back({nd, static_cast<std::uint32_t>(j)});
       }
     }
   }
@@ -75,11 +86,21 @@ std::optional<FrontierChoice> FrontierChooser::choose(const mapping::OccupancyGr
   const auto idx = [w](int col, int row) {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(w) + static_cast<std::size_t>(col);
   };
-  const auto clear = [&](int col, int row) { return field.cellValue(col, row) >= options_.clearance_m; };
+  // Passability of both passes, once per call (each cell is tested by up to 8 neighbours).
+  passable_.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(grid.height()));
+  for (int row = 0; row < grid.height(); ++row) {
+    for (int col = 0; col < w; ++col) {
+      const mapping::CellState s = grid.at(col, row);
+      std::uint8_t p = 0;
+      if (s != mapping::CellState::kOccupied && field.cellValue(col, row) >= options_.clearance_m) {
+        p = s == mapping::CellState::kFree ? static_cast<std::uint8_t>(kPassD | kPassH) : kPassH;
+      }
+      passable_[idx(col, row)] = p;
+    }
+  }
   // D: from the vehicle over known free cells with clearance.
-  dijkstra(grid, grid.worldToCell(p_vehicle_W),
-           [&](int col, int row) { return grid.at(col, row) == mapping::CellState::kFree && clear(col, row); },
-           [](std::size_t) { return false; }, dist_, open_);
+  dijkstra(grid, grid.worldToCell(p_vehicle_W), passable_, kPassD, [](std::size_t) { return false; }, dist_,
+           open_straight_, open_diagonal_);
   // A goal the vehicle can reach through known free space needs no frontier: the RRT goes to it.
   const mapping::CellIndex goal_cell = grid.worldToCell(goal_W);
   if (grid.contains(goal_cell) && std::isfinite(dist_[idx(goal_cell.col, goal_cell.row)])) {
@@ -102,9 +123,9 @@ std::optional<FrontierChoice> FrontierChooser::choose(const mapping::OccupancyGr
     }
   }
   if (unsettled == 0) return std::nullopt;  // no frontier cell is reachable
-  dijkstra(grid, grid.worldToCell(goal_W),
-           [&](int col, int row) { return grid.at(col, row) != mapping::CellState::kOccupied && clear(col, row); },
-           [&](std::size_t i) { return needed_[i] != 0 && --unsettled == 0; }, to_goal_, open_);
+  dijkstra(grid, grid.worldToCell(goal_W), passable_, kPassH,
+           [&](std::size_t i) { return needed_[i] != 0 && --unsettled == 0; }, to_goal_, open_straight_,
+           open_diagonal_);
 
   // Per group: least cost, its cell, D there.
   struct Best {

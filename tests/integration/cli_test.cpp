@@ -1,4 +1,5 @@
 #include "aerobat/apps/cli.hpp"
+#include "aerobat/apps/campaign_backend.hpp"
 
 #include <functional>
 #include <variant>
@@ -70,6 +71,23 @@ TEST(Cli, CampaignVaryLists) {
   EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--out", "o"}); }), "campaign: --runs N is required");
   EXPECT_EQ(errorOf([] { (void)parseCampaignArgs({"m.yaml", "--runs", "2", "--out", "o", "--vary", "sensor="}); }),
             "--vary 'sensor=': expected key=v1,v2,... (e.g. sensor=lidar,stereo)");
+}
+
+TEST(Cli, ExecTimeIsALockstepOptionOfRunAndCampaign) {
+  EXPECT_FALSE(parseRunArgs({"--clock", "lockstep"}).exec_time_measured);
+  EXPECT_TRUE(parseRunArgs({"--clock", "lockstep", "--exec-time", "measured"}).exec_time_measured);
+  EXPECT_FALSE(parseRunArgs({"--clock", "lockstep", "--exec-time", "injected"}).exec_time_measured);
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--clock", "lockstep", "--exec-time", "cpu"}); }),
+            "--exec-time: 'cpu' is not allowed (allowed: injected, measured)");
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--exec-time", "measured"}); }),
+            "--exec-time measured: applies to --clock lockstep only (real time measures itself)");
+  const CampaignArgs c = parseCampaignArgs({"m.yaml", "--runs", "2", "--out", "o", "--exec-time", "measured"});
+  EXPECT_TRUE(c.exec_time_measured);
+  const std::vector<std::string> a = campaignRunArguments(c, {}, CampaignJob{0, 0, 1, "o/x/seed_1"});
+  ASSERT_GE(a.size(), 2u);
+  EXPECT_EQ(a[a.size() - 2], "--exec-time");
+  EXPECT_EQ(a.back(), "measured");
+  EXPECT_NE(errorOf([] { (void)parseCampaignArgs({"--resume", "o", "--exec-time", "measured"}); }), "");
 }
 
 TEST(Cli, RenderAndTrimAndMonitor) {

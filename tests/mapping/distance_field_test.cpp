@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
@@ -196,6 +197,31 @@ TEST(MapSnapshot, BundlesGridFieldAndStamp) {
   EXPECT_NEAR(snap->distanceField().distance(snap->grid().cellCenter(9, 14)), 0.2 - snap->grid().cellCenter(9, 14).x(),
               1e-6);
   EXPECT_THROW((void)MapSnapshot::build(OccupancyGrid2D(), UnknownPolicy::kFree, 0, 0), std::invalid_argument);
+}
+
+TEST(MapSnapshot, AFieldBuiltOnFirstUseIsTheSameBitForBitAndBuiltOnce) {
+  const auto now = MapSnapshot::build(makeGrid(), UnknownPolicy::kFree, 1, 1, FieldBuild::kNow);
+  const auto lazy = MapSnapshot::build(makeGrid(), UnknownPolicy::kFree, 1, 1, FieldBuild::kOnFirstUse);
+  EXPECT_EQ(lazy->unknownPolicy(), UnknownPolicy::kFree);
+  // Two threads ask at once: one build, one object.
+  const DistanceField2D* seen[2] = {nullptr, nullptr};
+  std::thread a([&] { seen[0] = &lazy->distanceField(); });
+  std::thread b([&] { seen[1] = &lazy->distanceField(); });
+  a.join();
+  b.join();
+  EXPECT_EQ(seen[0], seen[1]);
+  EXPECT_EQ(seen[0], &lazy->distanceField());
+  const DistanceField2D& f = now->distanceField();
+  const DistanceField2D& g = lazy->distanceField();
+  ASSERT_EQ(f.width(), g.width());
+  ASSERT_EQ(f.height(), g.height());
+  for (int r = -DistanceField2D::kPadCells; r < f.height() + DistanceField2D::kPadCells; ++r) {
+    for (int c = -DistanceField2D::kPadCells; c < f.width() + DistanceField2D::kPadCells; ++c) {
+      ASSERT_EQ(f.cellValue(c, r), g.cellValue(c, r)) << c << ", " << r;
+    }
+  }
+  EXPECT_THROW((void)MapSnapshot::build(OccupancyGrid2D(), UnknownPolicy::kFree, 0, 0, FieldBuild::kOnFirstUse),
+               std::invalid_argument);
 }
 
 }  // namespace

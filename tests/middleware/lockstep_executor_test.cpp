@@ -285,10 +285,75 @@ TEST(LockstepExecutor, VirtualClockFollowsEvents) {
   EXPECT_EQ(exec.kind(), "lockstep");
 }
 
+/// Burns `spin_ms` of its thread's CPU time on every `every`-th step (a step made slower than
+/// its deadline), nothing otherwise.
+class SpinningTask final : public Task {
+ public:
+  SpinningTask(TaskConfig config, std::uint64_t every, double spin_ms)
+      : Task(std::move(config)), every_(every), spin_ns_(static_cast<TimeNs>(spin_ms * kNsPerMs)) {}
+  void step(TimeNs /*t_release_ns*/) override {
+    if (++steps_ % every_ != 0) return;
+    const TimeNs t0 = ThreadCpuClock::rawNs();
+    while (ThreadCpuClock::rawNs() - t0 < spin_ns_) {
+    }
+  }
+  void commit(TimeNs /*t_visible_ns*/) override {}
+
+ private:
+  std::uint64_t every_;
+  TimeNs spin_ns_;
+  std::uint64_t steps_ = 0;
+};
+
+TEST(LockstepExecutor, MeasuredExecTimeMissesTheDeadlinesOfSlowSteps) {
+  // Period 50 ms, deadline 10 ms; every 2nd step takes 15 ms of CPU.
+  for (const ExecTime mode : {ExecTime::kInjected, ExecTime::kMeasured}) {
+    LockstepExecutor exec(mode);
+    EXPECT_EQ(exec.execTime(), mode);
+    SpinningTask slow(TaskConfig::make("slow", 20.0, 10.0), 2, 15.0);
+    DeadlineMonitor monitor(exec);
+    exec.add(slow);
+    exec.add(monitor);
+    exec.run(1000 * kNsPerMs);
+    const TaskStats& st = *exec.findStats("slow");
+    EXPECT_EQ(st.cycles(), 20U);
+    EXPECT_EQ(st.overruns(), 0U);  // 15 ms < the 50 ms period
+    const auto misses = test::eventsOf(test::drainEvents(monitor), EventKind::kDeadlineMiss, "slow");
+    if (mode == ExecTime::kInjected) {
+      EXPECT_EQ(st.deadlineMisses(), 0U);  // virtual time knows only injected time
+      EXPECT_TRUE(misses.empty());
+    } else {
+      EXPECT_EQ(st.deadlineMisses(), 10U);  // exactly the slow steps: CPU time ignores preemption
+      ASSERT_EQ(misses.size(), 10U);
+      for (std::size_t i = 0; i < misses.size(); ++i) {
+        EXPECT_EQ(misses[i].cycle, 2 * (i + 1));
+        EXPECT_GE(misses[i].value, 5.0);  // ms late: at least 15 - 10
+      }
+    }
+  }
+}
+
+TEST(LockstepExecutor, MeasuredExecTimeOverrunsSkipReleases) {
+  // Period 50 ms: a 120 ms step on every 5th cycle runs over the next two releases.
+  LockstepExecutor exec(ExecTime::kMeasured);
+  SpinningTask slow(TaskConfig::make("slow", 20.0, 50.0), 5, 120.0);
+  exec.add(slow);
+  exec.run(2000 * kNsPerMs);
+  const TaskStats& st = *exec.findStats("slow");
+  // Groups of 5 cycles over 7 grid slots (350 ms): 4 fast ones and a slow one that ends in
+  // (100, 150) ms after its release, so it misses its deadline and the releases at +50 and
+  // +100 ms are skipped. Six groups start before 2 s (the last slow step at 1950 ms).
+  EXPECT_EQ(st.cycles(), 30U);
+  EXPECT_EQ(st.deadlineMisses(), 6U);
+  EXPECT_EQ(st.overruns(), 12U);
+}
+
 TEST(LockstepExecutor, ChosenByNameAtRunTime) {
   EXPECT_EQ(makeExecutor("lockstep")->kind(), "lockstep");
   EXPECT_EQ(makeExecutor("realtime")->kind(), "realtime");
   EXPECT_THROW(static_cast<void>(makeExecutor("wallclock")), core::ConfigError);
+  const auto measured = makeExecutor("lockstep", {}, ExecTime::kMeasured);
+  EXPECT_EQ(dynamic_cast<const LockstepExecutor&>(*measured).execTime(), ExecTime::kMeasured);
 }
 
 }  // namespace

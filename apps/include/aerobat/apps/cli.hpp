@@ -34,6 +34,9 @@ struct RunArgs {
   std::string record_problems;     ///< --record-problems FILE: the planning problems (problem_log.hpp); empty: none
   std::vector<std::string> sets;   ///< key=value overrides, in order
   std::vector<OverrunInjection> injections;
+  /// --exec-time measured (lockstep only): a task's virtual execution time is its measured
+  /// step time (middleware::ExecTime::kMeasured) instead of the injected time alone.
+  bool exec_time_measured = false;
   bool no_dds = false;
   bool quiet = false;
   /// --print-wiring[=text|mermaid]: print the stack's wiring and exit without flying.
@@ -47,6 +50,7 @@ struct CampaignArgs {
   std::vector<std::string> sets;
   long jobs = 1;
   bool jobs_given = false;  ///< --jobs was given (Slurm: at most J array tasks run at once)
+  bool exec_time_measured = false;  ///< --exec-time measured: passed to every run
   std::string out_dir;
   unsigned long seed = 1;  ///< seed of run i is seed + i
   /// --backend: the runs as child processes here (a pool of --jobs), or as Slurm job arrays.

@@ -46,6 +46,7 @@ class MappingTask final : public middleware::Task {
     mapping::MappingOptions mapping;  ///< map: observed
     mapping::SliceGeometry slice;     ///< map: observed — the grid the tree is sliced into
     std::size_t max_updates = 0;      ///< update times kept for the summary
+    mapping::FieldBuild snapshot_field = mapping::FieldBuild::kNow;  ///< map: observed (StackEnv)
   };
   struct Ports {
     middleware::MailboxReader<EstimateMsg> estimate;

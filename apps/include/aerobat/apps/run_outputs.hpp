@@ -22,6 +22,7 @@ struct RunSummary {
   std::string mission;
   unsigned long seed = 0;
   core::ClockKind clock = core::ClockKind::kLockstep;
+  bool exec_time_measured = false;  ///< lockstep with --exec-time measured (summary.json exec_time)
   core::Outcome outcome = core::Outcome::kRunning;
   bool success = false;
   double goal_distance_m = 0.0;

@@ -37,6 +37,10 @@ struct StackEnv {
   const core::WallClock* planning_budget = nullptr;
   FlightRecorder* recorder = nullptr;    ///< telemetry hands it the logs; null: no outputs
   bool record_problems = false;          ///< plan records carry their problems (--record-problems)
+  /// When the observed map's snapshots build their distance field: with the snapshot in the
+  /// mapping task (real time, and lockstep with measured execution times), or on first use
+  /// (lockstep with injected times: most snapshots are never planned on; same outputs).
+  mapping::FieldBuild snapshot_field = mapping::FieldBuild::kNow;
 };
 
 /// Every channel and task of a run, owned in one place.

@@ -51,6 +51,20 @@ class MonotonicClock final : public Clock, public core::WallClock {
   std::atomic<core::TimeNs> epoch_ns_;
 };
 
+/// CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID): the lockstep executor's measured
+/// execution time, and the planner's budget clock under `--exec-time measured`, so its caps
+/// count the CPU a step takes on this machine, not the wall time of a loaded one.
+class ThreadCpuClock final : public core::WallClock {
+ public:
+  [[nodiscard]] core::TimeNs nowNs() const noexcept override { return rawNs(); }
+  /// Raw CPU time of the calling thread in ns. Any thread (each reads its own).
+  [[nodiscard]] static core::TimeNs rawNs() noexcept {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<core::TimeNs>(ts.tv_sec) * core::kNsPerSec + ts.tv_nsec;
+  }
+};
+
 /// Virtual time, advanced by the lockstep executor; starts at 0.
 class SimClock final : public Clock {
   static_assert(std::atomic<core::TimeNs>::is_always_lock_free);

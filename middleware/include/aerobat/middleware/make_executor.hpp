@@ -6,13 +6,15 @@
 #include <string_view>
 
 #include "aerobat/middleware/executor.hpp"
+#include "aerobat/middleware/lockstep_executor.hpp"
 #include "aerobat/middleware/realtime_executor.hpp"
 
 namespace aerobat::middleware {
 
-/// "realtime" -> RealtimeExecutor(options), "lockstep" -> LockstepExecutor. Throws
+/// "realtime" -> RealtimeExecutor(options), "lockstep" -> LockstepExecutor(exec_time). Throws
 /// core::ConfigError for anything else, naming the allowed values.
 [[nodiscard]] std::unique_ptr<Executor> makeExecutor(std::string_view clock_kind,
-                                                     const RealtimeExecutorOptions& options = {});
+                                                     const RealtimeExecutorOptions& options = {},
+                                                     ExecTime exec_time = ExecTime::kInjected);
 
 }  // namespace aerobat::middleware

@@ -16,8 +16,12 @@
 /// obstacle (unknown counts as free) — the frontier-exploration cost to a goal, with the walls
 /// already seen in the way: a side branch whose straight line to the goal crosses the corridor
 /// wall just flown along costs the way around that wall (where H has no way, e.g. a goal
-/// outside the grid, the straight line is used). Two Dijkstra passes per cycle, the largest
-/// part of a planning cycle (docs/benchmarks.md, frontier chooser). Groups whose mean is not
+/// outside the grid, the straight line is used). Two Dijkstra passes per cycle
+/// (docs/benchmarks.md, frontier chooser). An 8-connected grid has two step lengths, so each
+/// pass keeps one FIFO queue per step length instead of a heap: a cell's distances are
+/// settled in non-decreasing order, so the entries appended to each queue are already sorted
+/// and the least of the two heads is the heap's minimum (Dijkstra in O(cells), the same
+/// distances bit for bit). Groups whose mean is not
 /// ahead of the vehicle along its heading are skipped (a fixed-wing does not turn back into
 /// the fan edges behind it).
 /// Hysteresis: the group that holds the previous cycle's target (a cell within
@@ -37,16 +41,10 @@
 
 namespace aerobat::planning {
 
-/// One entry of the chooser's Dijkstra heap: a distance and a cell index. Later orders by
-/// distance, then by index (as std::pair's operator> does), so the heap's min is the nearest.
+/// One entry of the chooser's Dijkstra queues: a distance and a cell index.
 struct OpenCell {
   float d;
   std::uint32_t i;
-  struct Later {
-    bool operator()(const OpenCell& a, const OpenCell& b) const noexcept {
-      return a.d > b.d || (!(b.d > a.d) && a.i > b.i);
-    }
-  };
 };
 
 struct FrontierChoiceOptions {
@@ -88,7 +86,9 @@ class FrontierChooser {
   std::vector<float> dist_;     ///< scratch: D per cell
   std::vector<float> to_goal_;  ///< scratch: H per cell (exact at the frontier cells D reaches)
   std::vector<std::uint8_t> needed_;  ///< scratch: 1 at the frontier cells D reaches
-  std::vector<OpenCell> open_;        ///< scratch: the searches' heap
+  std::vector<std::uint8_t> passable_;  ///< scratch: per cell, kPassD | kPassH
+  std::vector<OpenCell> open_straight_;  ///< scratch: the searches' FIFO of straight steps
+  std::vector<OpenCell> open_diagonal_;  ///< scratch: the searches' FIFO of diagonal steps
 };
 
 }  // namespace aerobat::planning
