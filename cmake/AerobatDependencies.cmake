@@ -16,6 +16,9 @@ find_package(zstd REQUIRED CONFIG)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(AEROBAT_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+# The transcription's second backend (planner.solver: ipopt): Debian's Ipopt 3.11 with MUMPS,
+# a pkg-config file only (headers coin/IpTNLP.hpp, ...).
+pkg_check_modules(AEROBAT_IPOPT REQUIRED IMPORTED_TARGET ipopt)
 if(AEROBAT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libceres-dev liboctomap-dev libdynamicedt3d-dev libpcl-dev libopencv-dev
-  libompl-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev
+  libompl-dev coinor-libipopt-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev libreaderwriterqueue-dev rt-tests nlohmann-json3-dev
   libzstd-dev liblz4-dev zlib1g-dev

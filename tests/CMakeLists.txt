@@ -33,6 +33,8 @@ aerobat_add_test_dir(mapping LIBS aerobat::mapping aerobat::sim aerobat_opencv a
 # The map predictor's true world in its test is the app's adapter over the simulator.
 target_link_libraries(mapping_map_predictor_test PRIVATE aerobat::app)
 aerobat_add_test_dir(planning LIBS aerobat::planning Ceres::ceres aerobat_ompl)
+# The Ipopt backend replays recorded problems (apps' problem log and mission loader).
+target_link_libraries(planning_ipopt_transcription_test PRIVATE aerobat::app)
 aerobat_add_test_dir(control LIBS aerobat::control aerobat::model Ceres::ceres)
 # DDS wrapper and loopback exchange (TopicMeter, the monitor's accounting, lives in aerobat::app).
 aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)

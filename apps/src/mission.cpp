@@ -182,8 +182,9 @@ std::string Mission::describe() const {
   os << "  planner horizon " << planning::horizonMethodName(nmpc.geometry.horizon.method) << ", prediction "
      << prediction_s << " s\n";
   os << "  planner RRT attempts " << nmpc.rrt_attempts << " (unknown weight " << nmpc.rrt_unknown_weight
-     << "), path reuse " << (nmpc.reuse_rrt_path ? "on" : "off") << ", transcription " << nmpc.transcription.max_iterations
-     << " iterations, " << (nmpc.transcription.warm_start ? "warm" : "cold") << " starts, known space "
+     << "), path reuse " << (nmpc.reuse_rrt_path ? "on" : "off") << ", transcription "
+     << core::enumName(planning::kTranscriptionBackendNames, nmpc.transcription.solver) << " "
+     << nmpc.transcription.max_iterations << " iterations, " << (nmpc.transcription.warm_start ? "warm" : "cold") << " starts, known space "
      << (nmpc.known_space ? "on" : "off") << "\n";
   os << "  " << nmpc.transcription.visibility.describe();
   if (map == core::MapMode::kObserved) {

@@ -120,10 +120,10 @@ NmpcPlanner::NmpcPlanner(const model::AirframeParams& airframe, const NmpcOption
       rrt_(options.geometry.rrt, seed),
       smoother_(options.geometry.smoothing),
       horizon_(makeHorizonSelector(options.geometry.horizon, options.frontier)),
-      transcription_(dynamics_,
-                     bandedTranscription(options, options.transcription.obstacle_radius_m > 0.0
-                                                      ? options.transcription.obstacle_radius_m
-                                                      : airframe.collision_radius_m)),
+      transcription_(makeTranscriptionSolver(dynamics_,
+                                             bandedTranscription(options, options.transcription.obstacle_radius_m > 0.0
+                                                                              ? options.transcription.obstacle_radius_m
+                                                                              : airframe.collision_radius_m))),
       tvlqr_(options.tvlqr),
       chooser_(FrontierChoiceOptions{options.geometry.rrt.radius_m}) {
   const auto& lim = airframe.limits;
@@ -157,7 +157,7 @@ model::TrimResult NmpcPlanner::trimAt(double speed_mps) const {
 core::StateVector NmpcPlanner::horizonState(const HorizonPoint& horizon, const core::StateVector& start,
                                             const mapping::DistanceField2D* field) const {
   Eigen::Vector3d p = horizon.p_W;
-  const double r = transcription_.obstacleRadius();
+  const double r = transcription_->obstacleRadius();
   if (field != nullptr) {
     for (int i = 0; i < 3; ++i) {
       Eigen::Vector2d grad;
@@ -310,7 +310,7 @@ void NmpcPlanner::clipToKnownSpace(const TimedPath& path, const mapping::Distanc
   // inward across it by horizonState instead: moving them back along a path that meets the
   // frontier at a shallow angle, as round a corner, would put them next to the vehicle.
   if (onFrontier(hp.rule)) return;
-  const double need = transcription_.obstacleRadius() + kClearanceMargin_m;
+  const double need = transcription_->obstacleRadius() + kClearanceMargin_m;
   if (known.distance(hp.p_W.head<2>()) >= need) return;
   // The first sample along the path that leaves known space; the horizon goes just before it.
   const auto& samples = path.samples();
@@ -377,7 +377,7 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   problem.field = obstacleField(request);
   problem.at_goal = res.horizon.rule == HorizonRule::kGoal;
   if (request.features) problem.features_W = *request.features;  // used when visibility is on
-  const int n = transcription_.options().knots;
+  const int n = transcription_->options().knots;
   // Cold-start guide: the path up to the horizon's time on it. A frontier midpoint lies off the
   // path (the mean of the frontier the path crosses), and so may a frontier intersection (slid
   // along its frontier to clearance): the guide continues in a straight line
@@ -387,7 +387,7 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   const double t_extra = onFrontier(res.horizon.rule) && off_path_m > 1e-6 ? off_path_m / v_cross : 0.0;
   problem.guide_duration_s = res.horizon.t_s + t_extra;
   problem.guide_p_W = guidePositions(path, res.horizon.t_s, res.horizon.p_W, t_extra, n);
-  TranscriptionResult tr = transcription_.solve(problem, warm, request.budget_clock);
+  TranscriptionResult tr = transcription_->solve(problem, warm, request.budget_clock);
   problem.field = nullptr;  // the result does not keep the map alive
   res.transcription = tr.stats;
   res.trajectory = std::move(tr.trajectory);

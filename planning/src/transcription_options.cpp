@@ -45,6 +45,7 @@ const char* linearSolverName(TranscriptionLinearSolver s) noexcept {
 TranscriptionOptions TranscriptionOptions::fromConfig(const core::ConfigNode& planner) {
   TranscriptionOptions o;
   const TranscriptionOptions d;
+  o.solver = planner.getEnum("solver", d.solver, kTranscriptionBackendNames);
   o.knots = static_cast<int>(planner.getInt("knots", d.knots, 2, 100));
   o.h_min_s = planner.getNumber("h_min_s", d.h_min_s, 1e-5, 10.0);
   o.h_max_s = planner.getNumber("h_max_s", d.h_max_s, 1e-5, 10.0);
@@ -106,8 +107,14 @@ std::string TranscriptionOptions::describe() const {
   }
   os << ", z in [" << floor_m << ", " << ceiling_m << "] m (minus radius)\n"
      << "  feasible when scaled defect <= " << defect_tolerance << " and violation <= " << obstacle_tolerance_m
-     << " m\n  solver: Ceres LM (" << linearSolverName(linear_solver) << "), " << al_rounds
-     << " augmented-Lagrangian rounds x " << max_iterations << " iterations, time cap ";
+     << " m\n  solver: ";
+  if (solver == TranscriptionBackend::kIpopt) {
+    os << "Ipopt (interior point, MUMPS, limited-memory Hessian), " << al_rounds * max_iterations
+       << " iterations, time cap ";
+  } else {
+    os << "Ceres LM (" << linearSolverName(linear_solver) << "), " << al_rounds << " augmented-Lagrangian rounds x "
+       << max_iterations << " iterations, time cap ";
+  }
   if (max_solve_ms > 0.0) {
     os << max_solve_ms << " ms";
   } else {

@@ -14,6 +14,10 @@ endforeach()
 if(TARGET bench_mapping)
   target_link_libraries(bench_mapping PRIVATE aerobat::app)
 endif()
+# The transcription backends replay recorded problems (apps' problem log and mission loader).
+if(TARGET bench_nmpc)
+  target_link_libraries(bench_nmpc PRIVATE aerobat::app)
+endif()
 # The latency-chain benchmark flies the whole stack in-process.
 if(TARGET bench_latency_chain)
   target_link_libraries(bench_latency_chain PRIVATE aerobat::app)

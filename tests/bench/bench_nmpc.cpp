@@ -1,7 +1,9 @@
 // Back half of a planning cycle (thesis ch. 4 steps 5–6) and the whole cycle: direct
 // transcription cold and warm, per linear solver, TVLQR gains, and NmpcPlanner::plan, on
 // problems recorded from a receding-horizon flight through an L corridor (a straight-leg
-// cycle and a corner cycle), plus the distribution over every cycle of six flights.
+// cycle and a corner cycle), plus the distribution over every cycle of six flights; and the
+// two transcription backends (planner.solver: ceres | ipopt) side by side on the problems
+// recorded from whole missions (tests/data/problems, `aerobat run --record-problems`).
 // DESIGN.md §7 goals: transcription p50 ≤ 10 ms, full cycle p99 ≤ 50 ms (2 shared cores).
 // Each benchmark records per-call p50 / p99 / max (ms, wall clock) and p50 / p99 thread CPU
 // time (the machine is shared: CPU time is what a call costs unpreempted) as counters.
@@ -12,11 +14,15 @@
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "aerobat/apps/mission.hpp"
+#include "aerobat/apps/problem_log.hpp"
 #include "aerobat/control/tvlqr.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
 #include "aerobat/middleware/clock.hpp"
@@ -26,6 +32,7 @@
 #include "aerobat/model/trim.hpp"
 #include "aerobat/planning/direct_transcription.hpp"
 #include "aerobat/planning/nmpc_planner.hpp"
+#include "aerobat/planning/transcription_solver.hpp"
 
 namespace {
 
@@ -36,12 +43,12 @@ namespace mapping = aerobat::mapping;
 namespace control = aerobat::control;
 using Clock = std::chrono::steady_clock;
 
-model::AirframeParams edge540() {
+std::filesystem::path sourceRoot() {
   const char* env = std::getenv("AEROBAT_SOURCE_DIR");
-  const std::filesystem::path root =
-      env ? std::filesystem::path(env) : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-  return model::loadAirframe(root / "config/airframes/edge540.yaml");
+  return env ? std::filesystem::path(env) : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
 }
+
+model::AirframeParams edge540() { return model::loadAirframe(sourceRoot() / "config/airframes/edge540.yaml"); }
 
 /// 20 m × 15 m at 0.1 m: an L corridor 3 m wide (legs x ∈ [1, 16], y ∈ [1, 4] and
 /// x ∈ [13, 16], y ∈ [1, 14]), as in tests/planning/nmpc_planner_test.cpp.
@@ -316,6 +323,96 @@ void BM_FlightCycles(benchmark::State& state) {
   state.counters["lm_iterations_max"] = pct(itd, 1.0);
 }
 BENCHMARK(BM_FlightCycles)->Iterations(3)->Unit(benchmark::kMillisecond);
+
+/// A flight's recorded problems with the mission's options and airframe and each problem's
+/// distance field (built once, outside the timing).
+struct RecordedSet {
+  aerobat::apps::ProblemLog log;
+  aerobat::apps::Mission mission;
+  std::vector<mapping::DistanceField2D> fields;
+
+  explicit RecordedSet(const std::string& file)
+      : log(aerobat::apps::readProblemLog(sourceRoot() / "tests/data/problems" / file)),
+        mission(aerobat::apps::loadMission(sourceRoot() / log.mission, log.sets, log.seed)) {
+    fields.reserve(log.problems.size());
+    for (const aerobat::apps::RecordedProblem& p : log.problems) fields.push_back(p.field());
+  }
+};
+
+const RecordedSet& recordedSet(const std::string& file) {
+  static std::map<std::string, std::unique_ptr<RecordedSet>> sets;
+  std::unique_ptr<RecordedSet>& s = sets[file];
+  if (!s) s = std::make_unique<RecordedSet>(file);
+  return *s;
+}
+
+/// Every recorded problem of `file` solved once per iteration by `backend` with the mission's
+/// transcription options (as replayed by tests/integration/recorded_problems_test.cpp): cold
+/// (every problem from the cold seed) or warm (with the flight's warm start where it had one,
+/// as in flight; the default-mission log has none, so its warm rows solve what its cold rows
+/// do), without or with (`cost`) the visibility cost of eq. 5.2. Counters over all solves:
+/// success_rate (fraction feasible), iterations (mean; Ceres LM or Ipopt iterations, cost
+/// phase included), p50_ms / p99_ms / max_ms (wall clock per solve), cpu_p50_ms / cpu_p99_ms
+/// (thread CPU time); with the cost, visibility (mean Σσ of the feasible results) and
+/// visibility_gain (its ratio to the mean Σσ of their first feasible iterates).
+void BM_RecordedProblems(benchmark::State& state, const std::string& file, pl::TranscriptionBackend backend,
+                         bool warm, bool cost) {
+  const RecordedSet& set = recordedSet(file);
+  pl::TranscriptionOptions o = set.mission.nmpc.transcription;
+  o.solver = backend;
+  o.visibility.enabled = cost;
+  const model::FixedWingDynamics dyn(set.mission.airframe);
+  const std::unique_ptr<pl::TranscriptionSolver> solver = pl::makeTranscriptionSolver(dyn, o);
+  Latencies lat;
+  long solves = 0, feasible = 0, iterations = 0;
+  double visibility = 0.0, first_feasible = 0.0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < set.log.problems.size(); ++i) {
+      const aerobat::apps::RecordedProblem& p = set.log.problems[i];
+      pl::TranscriptionProblem prob = p.problem;
+      prob.field = &set.fields[i];
+      const core::Trajectory* seed = warm && !p.warm_start.empty() ? &p.warm_start : nullptr;
+      lat.start();
+      const pl::TranscriptionResult r = solver->solve(prob, seed);
+      lat.stop();
+      benchmark::DoNotOptimize(r);
+      ++solves;
+      feasible += r.feasible ? 1 : 0;
+      iterations += r.stats.iterations;
+      if (r.feasible) {
+        visibility += r.stats.visibility;
+        first_feasible += r.stats.visibility_first_feasible;
+      }
+    }
+  }
+  lat.report(state);
+  state.counters["problems"] = static_cast<double>(set.log.problems.size());
+  state.counters["success_rate"] = static_cast<double>(feasible) / static_cast<double>(std::max(1L, solves));
+  state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(std::max(1L, solves));
+  if (cost) {
+    state.counters["visibility"] = visibility / static_cast<double>(std::max(1L, feasible));
+    state.counters["visibility_gain"] = first_feasible > 0.0 ? visibility / first_feasible : 0.0;
+  }
+}
+
+/// BM_RecordedProblems/<flight>/<backend>/<cold|warm>[/cost], three replays each.
+const bool kRecordedRegistered = [] {
+  for (const bool cost : {false, true}) {
+    for (const char* flight : {"hallway_ukf_s1", "default_s1_10s"}) {
+      for (const auto& [backend, name] : pl::kTranscriptionBackendNames) {
+        for (const bool warm : {false, true}) {
+          const std::string label = std::string("BM_RecordedProblems/") + flight + "/" + name +
+                                    (warm ? "/warm" : "/cold") + (cost ? "/cost" : "");
+          benchmark::RegisterBenchmark(label.c_str(), BM_RecordedProblems, std::string(flight) + ".jsonl", backend,
+                                       warm, cost)
+              ->Iterations(3)
+              ->Unit(benchmark::kMillisecond);
+        }
+      }
+    }
+  }
+  return true;
+}();
 
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include "aerobat/core/config.hpp"
 #include "aerobat/planning/direct_transcription.hpp"
 #include "aerobat/planning/visibility_cost.hpp"
+#include "../planning/transcription_checks.hpp"
 #include "integration_support.hpp"
 
 namespace aerobat::apps {
@@ -24,36 +25,8 @@ namespace {
 
 std::filesystem::path logPath(const char* name) { return test::sourceDir() / "tests/data/problems" / name; }
 
-/// Largest scaled HS defect, bound-free: recomputed from the dynamics, not the solver's model.
-double maxScaledDefect(const model::FixedWingDynamics& dyn, const planning::TranscriptionOptions& o,
-                       const core::Trajectory& t) {
-  double worst = 0.0;
-  for (int k = 0; k + 1 < static_cast<int>(t.x.size()); ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    const core::StateVector f0 = dyn.derivative(t.x[i], t.u[i]);
-    const core::StateVector f1 = dyn.derivative(t.x[i + 1], t.u[i + 1]);
-    const core::StateVector xc = 0.5 * (t.x[i] + t.x[i + 1]) + t.h_s / 8.0 * (f0 - f1);
-    const core::InputVector uc = 0.5 * (t.u[i] + t.u[i + 1]);
-    const core::StateVector fc = dyn.derivative(xc, uc);
-    const core::StateVector d = t.x[i + 1] - t.x[i] - t.h_s / 6.0 * (f0 + 4.0 * fc + f1);
-    worst = std::max(worst, d.cwiseQuotient(o.defect_scale).cwiseAbs().maxCoeff());
-  }
-  return worst;
-}
-
-/// Smallest clearance minus the obstacle radius over knots 1..N and collocation points.
-double minWallMargin(const model::FixedWingDynamics& dyn, const mapping::DistanceField2D& field, double radius,
-                     const core::Trajectory& t) {
-  double worst = 1e9;
-  for (std::size_t k = 1; k < t.x.size(); ++k) {
-    worst = std::min(worst, field.distance(t.x[k][0], t.x[k][1]) - radius);
-    const core::StateVector f0 = dyn.derivative(t.x[k - 1], t.u[k - 1]);
-    const core::StateVector f1 = dyn.derivative(t.x[k], t.u[k]);
-    const core::StateVector xc = 0.5 * (t.x[k - 1] + t.x[k]) + t.h_s / 8.0 * (f0 - f1);
-    worst = std::min(worst, field.distance(xc[0], xc[1]) - radius);
-  }
-  return worst;
-}
+using planning::test::maxScaledDefect;
+using planning::test::minWallMargin;
 
 struct Replay {
   int solved = 0, feasible = 0;

@@ -55,86 +55,26 @@
 /// (lockstep) iteration caps alone end it, and Ceres gets no time limit either.
 
 #include <memory>
-#include <string>
-#include <vector>
 
-#include <Eigen/Core>
-
-#include "aerobat/core/time.hpp"
-#include "aerobat/core/trajectory.hpp"
-#include "aerobat/core/vehicle_state.hpp"
-#include "aerobat/core/wall_clock.hpp"
-#include "aerobat/mapping/distance_field.hpp"
-#include "aerobat/model/fixed_wing_dynamics.hpp"
-#include "aerobat/planning/transcription_options.hpp"
+#include "aerobat/planning/transcription_solver.hpp"
 
 namespace aerobat::planning {
 
-/// One transcription problem.
-struct TranscriptionProblem {
-  core::TimeNs t_start_ns = 0;                            ///< time of x_0 (the predicted start)
-  core::StateVector x_initial = core::StateVector::Zero();  ///< x_i, centre of the initial box
-  core::StateVector x_final = core::StateVector::Zero();    ///< x_f, centre of the final box
-  core::InputVector u_guess = core::InputVector::Zero();    ///< cold-start input (e.g. the trim input)
-  /// Optional cold-start positions, equally spaced in time over guide_duration_s (e.g. the
-  /// smoothed RRT path sampled up to the horizon point); any count ≥ 2, resampled to N + 1.
-  std::vector<Eigen::Vector3d> guide_p_W;
-  double guide_duration_s = 0.0;  ///< cold-start duration N h; 0 = |p_f − p_i| / |v_i|
-  const mapping::DistanceField2D* field = nullptr;  ///< d(p) of the walls; null = open space
-  bool at_goal = false;  ///< x_f is the mission goal: the final box is options.goal_box, not final_box
-  /// Features l_i of eq. 5.2 (world frame, newest first); used when options.visibility is
-  /// enabled, the first visibility.max_features of them.
-  std::vector<Eigen::Vector3d> features_W;
-};
-
-struct TranscriptionStats {
-  int al_rounds = 0;          ///< augmented-Lagrangian rounds run
-  int iterations = 0;         ///< LM iterations summed over the rounds
-  double solve_ms = 0.0;      ///< time of solve() on the clock passed (0 without one; statistics only)
-  double max_defect = 0.0;    ///< largest scaled HS defect of the result
-  double max_violation_m = 0.0;  ///< largest obstacle / floor / ceiling violation of the result
-  double max_bound = 0.0;        ///< largest bound / box violation, scaled like the defects
-  double h_s = 0.0;           ///< knot spacing of the result
-  bool warm_started = false;  ///< seeded from a previous solution
-  bool hit_time_cap = false;  ///< max_solve_ms ended the solve (only with a clock)
-  /// The visibility cost (options.visibility enabled): features in the cost, Σ_k Σ_i σ over
-  /// knots 1..N of the first feasible iterate and of the result, and the iterations spent
-  /// on the cost after the first feasible iterate (cost steps; restorations are in
-  /// `iterations` only).
-  int features = 0;
-  double visibility_first_feasible = 0.0;
-  double visibility = 0.0;
-  int visibility_iterations = 0;
-  std::string message;        ///< why it is infeasible (empty when feasible)
-};
-
-struct TranscriptionResult {
-  bool feasible = false;        ///< defects and violation within tolerance (= trajectory.feasible)
-  core::Trajectory trajectory;  ///< the last iterate (x, u, xdot = f(x_k, u_k), h, t_start)
-  TranscriptionStats stats;
-};
-
-/// Plain algorithm class: one instance per planning task (it owns the Ceres problem and
-/// scratch memory, sized by options.knots), called from that task's thread only.
-class DirectTranscription {
+/// The Ceres backend (TranscriptionOptions::solver = ceres). Plain algorithm class: one
+/// instance per planning task (it owns the Ceres problem and scratch memory, sized by
+/// options.knots), called from that task's thread only.
+class DirectTranscription final : public TranscriptionSolver {
  public:
   DirectTranscription(const model::FixedWingDynamics& dynamics, const TranscriptionOptions& options);
-  ~DirectTranscription();
-  DirectTranscription(const DirectTranscription&) = delete;
-  DirectTranscription& operator=(const DirectTranscription&) = delete;
+  ~DirectTranscription() override;
 
-  /// Solve `problem`. With `warm_start` (non-empty, and options.warm_start) the seed is that
-  /// trajectory resampled on the new knot grid t_start + k h_prev (extrapolated by integrating
-  /// its last input past its end), its initial-state gap to x_i blended out linearly;
-  /// otherwise the seed interpolates x_i → x_f along the guide. With `clock`, max_solve_ms
-  /// (> 0) caps the solve on it (see the file comment).
+  /// See TranscriptionSolver::solve and the file comment (the cap max_solve_ms).
   [[nodiscard]] TranscriptionResult solve(const TranscriptionProblem& problem,
                                           const core::Trajectory* warm_start = nullptr,
-                                          const core::WallClock* clock = nullptr);
+                                          const core::WallClock* clock = nullptr) override;
 
-  /// The r of d(p) ≥ r in use (options or the airframe's collision radius).
-  [[nodiscard]] double obstacleRadius() const noexcept;
-  [[nodiscard]] const TranscriptionOptions& options() const noexcept;
+  [[nodiscard]] double obstacleRadius() const noexcept override;
+  [[nodiscard]] const TranscriptionOptions& options() const noexcept override;
 
  private:
   class Impl;

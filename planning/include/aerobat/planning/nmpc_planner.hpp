@@ -77,6 +77,7 @@
 #include "aerobat/model/fixed_wing_dynamics.hpp"
 #include "aerobat/model/trim.hpp"
 #include "aerobat/planning/direct_transcription.hpp"
+#include "aerobat/planning/transcription_solver.hpp"
 #include "aerobat/planning/frontier_choice.hpp"
 #include "aerobat/planning/g2cbs_smoother.hpp"
 #include "aerobat/planning/horizon_frontier_options.hpp"
@@ -236,7 +237,7 @@ class NmpcPlanner {
   RrtPlanner rrt_;
   G2cbsSmoother smoother_;
   std::unique_ptr<HorizonSelector> horizon_;
-  DirectTranscription transcription_;
+  std::unique_ptr<TranscriptionSolver> transcription_;  ///< the backend options.transcription.solver names
   control::TvlqrSolver tvlqr_;
   std::vector<model::TrimResult> trims_;  ///< ascending speed
   FrontierChooser chooser_;

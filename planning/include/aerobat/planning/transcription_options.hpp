@@ -6,12 +6,14 @@
 /// marked "plausible" or "measured" below (the measurements: docs/benchmarks.md, solver
 /// tuning).
 
+#include <array>
 #include <cstdint>
 #include <string>
 
 #include <Eigen/Core>
 
 #include "aerobat/core/config.hpp"
+#include "aerobat/core/enum_names.hpp"
 #include "aerobat/core/vehicle_state.hpp"
 #include "aerobat/planning/visibility_options.hpp"
 
@@ -28,6 +30,15 @@ enum class TranscriptionLinearSolver : std::uint8_t {
 };
 
 const char* linearSolverName(TranscriptionLinearSolver s) noexcept;
+
+/// The NLP solver behind the transcription (`planner.solver`): Ceres (augmented Lagrangian
+/// by Levenberg–Marquardt, DirectTranscription) or Ipopt (interior point with MUMPS and a
+/// limited-memory Hessian, planning/src/ipopt_transcription.hpp). Measured side by side in
+/// tests/bench/bench_nmpc.cpp (README, Solver backends).
+enum class TranscriptionBackend : std::uint8_t { kCeres, kIpopt };
+
+inline constexpr std::array<core::EnumName<TranscriptionBackend>, 2> kTranscriptionBackendNames{{
+    {TranscriptionBackend::kCeres, "ceres"}, {TranscriptionBackend::kIpopt, "ipopt"}}};
 
 /// Thesis §5.2.2: δ_f = [0.1, 0.1, 0.1, 0.1, 1, 0.1, 100, 100, 100, 100, 3, 3, 0.5, 0.5, 0.5, 0.5].
 inline StateBox thesisFinalBox() {
@@ -47,6 +58,7 @@ inline StateBox goalFinalBox() {
 }
 
 struct TranscriptionOptions {
+  TranscriptionBackend solver = TranscriptionBackend::kCeres;  ///< planner.solver: ceres | ipopt
   int knots = 10;          ///< N: intervals (knots x_0 … x_N), thesis §5.2.2
   double h_min_s = 0.001;  ///< knot spacing bounds (FR23)
   double h_max_s = 0.2;
@@ -64,8 +76,10 @@ struct TranscriptionOptions {
   double ceiling_m = 3.0;            ///< z ≤ ceiling − r (the shipped worlds' wall_height)
   double defect_tolerance = 1e-3;    ///< max |defect_i| / defect_scale_i for feasible
   double obstacle_tolerance_m = 0.01;  ///< max obstacle / floor / ceiling violation for feasible
-  int max_iterations = 15;  ///< Ceres (LM) iterations per augmented-Lagrangian round (docs/benchmarks.md)
-  int al_rounds = 4;        ///< augmented-Lagrangian rounds
+  /// Ceres (LM) iterations per augmented-Lagrangian round (docs/benchmarks.md); Ipopt gets
+  /// al_rounds × max_iterations iterations in all (the same budget).
+  int max_iterations = 15;
+  int al_rounds = 4;        ///< augmented-Lagrangian rounds (Ceres)
   double max_solve_ms = 0.0;  ///< wall-clock cap on one solve; 0 = none; applies only with a clock (lockstep passes none)
   bool warm_start = true;     ///< seed from the previous solution shifted in time
   /// The perception-aware cost of thesis eq. 5.2 (off by default: the feasibility problem of
@@ -88,7 +102,7 @@ struct TranscriptionOptions {
   TranscriptionLinearSolver linear_solver = TranscriptionLinearSolver::kSparseNormalCholesky;
 
   /// Read this struct's keys from the mission's `planner:` node, validating each with a
-  /// ConfigError naming file and key: knots, h_min_s, h_max_s, final_box, goal_final_box (16 numbers each),
+  /// ConfigError naming file and key: solver (ceres | ipopt), knots, h_min_s, h_max_s, final_box, goal_final_box (16 numbers each),
   /// initial_box (16), obstacle_radius_m, floor_m, ceiling_m, defect_tolerance,
   /// obstacle_tolerance_m, max_iterations, al_rounds, max_solve_ms, warm_start, and
   /// visibility / visibility_cost (VisibilityOptions::fromConfig).
