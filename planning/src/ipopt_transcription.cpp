@@ -1,6 +1,7 @@
 #include "ipopt_transcription.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -109,7 +110,13 @@ class IpoptTranscription::Impl {
   VisibilityCost vis_{{}, VisibilityOptions{}};
   detail::IpoptNlpState s_;
   bool hit_time_cap_ = false;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  /// One application per problem structure (index 1: h fixed, the timing hold), each reusing
+  /// its algorithm objects and MUMPS' symbolic analysis after its first run.
+  std::array<Ipopt::SmartPtr<Ipopt::IpoptApplication>, 2> apps_;
+  std::array<std::vector<std::uint8_t>, 2> app_structure_;  ///< of each application's last full run
+  /// Per variable: finite lower bound (1), finite upper bound (2), fixed (4) — what Ipopt's
+  /// problem structure depends on beyond the sparsity.
+  [[nodiscard]] std::vector<std::uint8_t> boundStructure() const;
   Ipopt::SmartPtr<detail::TranscriptionNlp> nlp_;
 };
 
@@ -135,17 +142,24 @@ IpoptTranscription::Impl::Impl(const model::FixedWingDynamics& dynamics, const T
   s_.z.assign(static_cast<std::size_t>(n_) + 1, KnotVector::Zero());
 
   // No console journal and no options file (Initialize from an empty stream, not ipopt.opt).
-  app_ = new Ipopt::IpoptApplication(false);
-  Ipopt::OptionsList& o = *app_->Options();
-  o.SetIntegerValue("print_level", 0);
-  o.SetStringValue("sb", "yes");
-  o.SetStringValue("hessian_approximation", "limited-memory");
-  o.SetStringValue("linear_solver", "mumps");
-  o.SetNumericValue("bound_push", kBoundPush);
-  o.SetNumericValue("bound_frac", kBoundPush);
-  std::istringstream no_options_file;
-  if (app_->Initialize(no_options_file) != Ipopt::Solve_Succeeded) {
-    throw core::ConfigError("transcription options: solver ipopt: Ipopt failed to initialise");
+  for (Ipopt::SmartPtr<Ipopt::IpoptApplication>& app : apps_) {
+    app = new Ipopt::IpoptApplication(false);
+    Ipopt::OptionsList& o = *app->Options();
+    o.SetIntegerValue("print_level", 0);
+    o.SetStringValue("sb", "yes");
+    o.SetStringValue("hessian_approximation", "limited-memory");
+    o.SetStringValue("linear_solver", "mumps");
+    o.SetNumericValue("bound_push", kBoundPush);
+    o.SetNumericValue("bound_frac", kBoundPush);
+    // No value-dependent permutation or scaling in MUMPS' analysis: the analysis is reused
+    // from run to run (below), and with values in it a solve would depend on the problems
+    // solved before it.
+    o.SetIntegerValue("mumps_permuting_scaling", 0);
+    o.SetIntegerValue("mumps_scaling", 0);
+    std::istringstream no_options_file;
+    if (app->Initialize(no_options_file) != Ipopt::Solve_Succeeded) {
+      throw core::ConfigError("transcription options: solver ipopt: Ipopt failed to initialise");
+    }
   }
   nlp_ = new detail::TranscriptionNlp(s_);
 }
@@ -173,7 +187,8 @@ Ipopt::ApplicationReturnStatus IpoptTranscription::Impl::run(Phase phase, int ma
     }
     return true;
   };
-  Ipopt::OptionsList& o = *app_->Options();
+  const std::size_t a = s_.h_lower == s_.h_upper ? 1 : 0;
+  Ipopt::OptionsList& o = *apps_[a]->Options();
   o.SetIntegerValue("max_iter", max_iterations);
   if (phase == Phase::kFeasibility) {
     // Ipopt's default for a quasi-Newton Hessian (adaptive μ) with the cheaper probing oracle;
@@ -190,11 +205,42 @@ Ipopt::ApplicationReturnStatus IpoptTranscription::Impl::run(Phase phase, int ma
     o.SetNumericValue("constr_mult_init_max", 1e3);  // Ipopt's default
     o.SetStringValue("warm_start_init_point", s_.use_multipliers ? "yes" : "no");
   }
-  const Ipopt::ApplicationReturnStatus status = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp_)));
+  const Ipopt::SmartPtr<Ipopt::TNLP> tnlp(Ipopt::GetRawPtr(nlp_));
+  Ipopt::ApplicationReturnStatus status;
+  std::vector<std::uint8_t> structure = boundStructure();
+  if (structure == app_structure_[a]) {
+    // The same fixed variables and finite bounds as the application's last full run (and the
+    // same sparsity, always): keep its algorithm objects and MUMPS' symbolic analysis.
+    status = apps_[a]->ReOptimizeTNLP(tnlp);
+  } else {
+    o.SetStringValue("warm_start_same_structure", "no");
+    status = apps_[a]->OptimizeTNLP(tnlp);
+    o.SetStringValue("warm_start_same_structure", "yes");
+    app_structure_[a] = std::move(structure);
+  }
   s_.on_iterate = nullptr;
   st.iterations += iterations;
   ++st.al_rounds;
   return status;
+}
+
+std::vector<std::uint8_t> IpoptTranscription::Impl::boundStructure() const {
+  constexpr double kInf = 1e19;  // Ipopt's nlp_{lower,upper}_bound_inf
+  std::vector<std::uint8_t> out;
+  out.reserve(static_cast<std::size_t>(s_.numVariables()));
+  const auto code = [](double lo, double hi) {
+    if (lo == hi) return std::uint8_t{4};
+    return static_cast<std::uint8_t>((lo > -kInf ? 1 : 0) | (hi < kInf ? 2 : 0));
+  };
+  for (int k = 0; k <= n_; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    for (int i = 0; i < detail::kZ; ++i) {
+      const bool held = k == 0 && i < kX && s_.x0_fixed[static_cast<std::size_t>(i)];
+      out.push_back(held ? std::uint8_t{4} : code(bounds_.lower[kk][i], bounds_.upper[kk][i]));
+    }
+  }
+  out.push_back(code(s_.h_lower, s_.h_upper));
+  return out;
 }
 
 void IpoptTranscription::Impl::improveVisibility(const std::function<bool()>& out_of_time, TranscriptionStats& st) {

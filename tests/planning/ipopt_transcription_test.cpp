@@ -154,11 +154,18 @@ TEST(IpoptTranscription, EveryFeasibleResultOfAFlightHoldsItsConstraints) {
   const TranscriptionOptions o = h.options();
   const auto solver = makeTranscriptionSolver(h.dyn, o);
   int feasible = 0;
-  for (const apps::RecordedProblem& p : h.log.problems) {
+  for (std::size_t i = 0; i < h.log.problems.size(); ++i) {
+    const apps::RecordedProblem& p = h.log.problems[i];
     const mapping::DistanceField2D field = p.field();
     TranscriptionProblem prob = p.problem;
     prob.field = &field;
-    const TranscriptionResult r = solver->solve(prob, p.warm_start.empty() ? nullptr : &p.warm_start);
+    const core::Trajectory* warm = p.warm_start.empty() ? nullptr : &p.warm_start;
+    const TranscriptionResult r = solver->solve(prob, warm);
+    if (i % 10 == 0) {  // a replay is the flight's solve: a fresh instance gives the same result
+      const TranscriptionResult fresh = makeTranscriptionSolver(h.dyn, o)->solve(prob, warm);
+      EXPECT_EQ(fresh.stats.iterations, r.stats.iterations) << "problem " << p.seq;
+      EXPECT_EQ(fresh.trajectory.x, r.trajectory.x) << "problem " << p.seq;
+    }
     if (!r.feasible) continue;
     ++feasible;
     expectConstraintsHold(h.dyn, o, solver->obstacleRadius(), p, field, r.trajectory);
@@ -176,7 +183,14 @@ TEST(IpoptTranscription, SameInputsGiveBitIdenticalResults) {
   const auto a = makeTranscriptionSolver(h.dyn, h.options());
   const TranscriptionResult first = a->solve(prob);
   ASSERT_TRUE(first.feasible) << first.stats.message;
-  (void)a->solve(prob, &p.warm_start);  // another solve in between must not matter
+  // Other solves in between must not matter (the backend keeps Ipopt's and MUMPS' structures
+  // from solve to solve): the same problem warm, and another problem.
+  (void)a->solve(prob, &p.warm_start);
+  const apps::RecordedProblem& q = h.log.problems.front();
+  const mapping::DistanceField2D q_field = q.field();
+  TranscriptionProblem other_prob = q.problem;
+  other_prob.field = &q_field;
+  (void)a->solve(other_prob);
   const TranscriptionResult again = a->solve(prob);
   const TranscriptionResult other = makeTranscriptionSolver(h.dyn, h.options())->solve(prob);
   for (const TranscriptionResult* r : {&again, &other}) {
