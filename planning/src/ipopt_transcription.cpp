@@ -95,6 +95,9 @@ class IpoptTranscription::Impl {
   /// s_.z, s_.h and counts the run into `st`.
   Ipopt::ApplicationReturnStatus run(Phase phase, int max_iterations, bool warm_multipliers, Best& best,
                                      const std::function<bool()>& out_of_time, TranscriptionStats& st);
+  /// Per variable: finite lower bound (1), finite upper bound (2), fixed (4) — what Ipopt's
+  /// problem structure depends on beyond the sparsity.
+  [[nodiscard]] std::vector<std::uint8_t> boundStructure() const;
   /// The cost phase (see the header) from the feasible s_.z, s_.h; leaves the most visible
   /// feasible iterate there.
   void improveVisibility(const std::function<bool()>& out_of_time, TranscriptionStats& st);
@@ -114,9 +117,6 @@ class IpoptTranscription::Impl {
   /// its algorithm objects and MUMPS' symbolic analysis after its first run.
   std::array<Ipopt::SmartPtr<Ipopt::IpoptApplication>, 2> apps_;
   std::array<std::vector<std::uint8_t>, 2> app_structure_;  ///< of each application's last full run
-  /// Per variable: finite lower bound (1), finite upper bound (2), fixed (4) — what Ipopt's
-  /// problem structure depends on beyond the sparsity.
-  [[nodiscard]] std::vector<std::uint8_t> boundStructure() const;
   Ipopt::SmartPtr<detail::TranscriptionNlp> nlp_;
 };
 
