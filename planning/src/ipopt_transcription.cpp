@@ -24,8 +24,11 @@ using detail::kX;
 
 /// Ipopt's bound push of the starting point into the interior (bound_push, bound_frac;
 /// default 1e-2): seeds often sit on bounds (the clamp, the final box) and a smaller push keeps
-/// them; measured in tests/bench/bench_nmpc.cpp (README, Solver backends).
+/// them (measured: docs/benchmarks.md, transcription backends).
 constexpr double kBoundPush = 1e-4;
+/// Initial barrier parameter of the feasibility runs (Ipopt's default 0.1; measured with the
+/// adaptive rule, 1e-3 and 1e-2 in docs/benchmarks.md).
+constexpr double kFeasibilityMuInit = 1e-4;
 
 const char* statusName(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
@@ -191,15 +194,20 @@ Ipopt::ApplicationReturnStatus IpoptTranscription::Impl::run(Phase phase, int ma
   Ipopt::OptionsList& o = *apps_[a]->Options();
   o.SetIntegerValue("max_iter", max_iterations);
   if (phase == Phase::kFeasibility) {
-    // Ipopt's default for a quasi-Newton Hessian (adaptive μ) with the cheaper probing oracle;
-    // with the zero objective the least-squares multiplier estimate is zero: skip its solve.
-    o.SetStringValue("mu_strategy", "adaptive");
+    // Monotone μ from kFeasibilityMuInit: the feasibility run ends at its first feasible
+    // iterate, and with a larger barrier that iterate sits toward the middle of every box
+    // (faster plans than the seed's, which collided more in flight; docs/benchmarks.md).
+    // With the zero objective the least-squares multiplier estimate is zero: skip its solve.
+    o.SetStringValue("mu_strategy", "monotone");
+    o.SetNumericValue("mu_init", kFeasibilityMuInit);
+    // Ipopt still reads the oracle with the monotone rule (its restoration phase, presumably:
+    // results change with it); probing is the cheaper one and the one measured in flight.
     o.SetStringValue("mu_oracle", "probing");
     o.SetNumericValue("constr_mult_init_max", 0.0);
     o.SetStringValue("warm_start_init_point", "no");
   } else {
     // Monotone μ from Ipopt's default 0.1, with the feasibility run's multipliers: the
-    // adaptive rule re-centred the iterate and the cost gained little (README, Solver backends).
+    // adaptive rule re-centred the iterate and the cost gained little (docs/benchmarks.md).
     o.SetStringValue("mu_strategy", "monotone");
     o.SetNumericValue("mu_init", 0.1);
     o.SetNumericValue("constr_mult_init_max", 1e3);  // Ipopt's default

@@ -353,8 +353,10 @@ const RecordedSet& recordedSet(const std::string& file) {
 /// do), without or with (`cost`) the visibility cost of eq. 5.2. Counters over all solves:
 /// success_rate (fraction feasible), iterations (mean; Ceres LM or Ipopt iterations, cost
 /// phase included), p50_ms / p99_ms / max_ms (wall clock per solve), cpu_p50_ms / cpu_p99_ms
-/// (thread CPU time); with the cost, visibility (mean Σσ of the feasible results) and
-/// visibility_gain (its ratio to the mean Σσ of their first feasible iterates).
+/// (thread CPU time), vx_mps (mean forward speed v_B,x at knots 1..N of the feasible results:
+/// the backends find different feasible points); with the cost, visibility (mean Σσ of the
+/// feasible results) and visibility_gain (its ratio to the mean Σσ of their first feasible
+/// iterates).
 void BM_RecordedProblems(benchmark::State& state, const std::string& file, pl::TranscriptionBackend backend,
                          bool warm, bool cost) {
   const RecordedSet& set = recordedSet(file);
@@ -365,7 +367,8 @@ void BM_RecordedProblems(benchmark::State& state, const std::string& file, pl::T
   const std::unique_ptr<pl::TranscriptionSolver> solver = pl::makeTranscriptionSolver(dyn, o);
   Latencies lat;
   long solves = 0, feasible = 0, iterations = 0;
-  double visibility = 0.0, first_feasible = 0.0;
+  double visibility = 0.0, first_feasible = 0.0, vx_sum = 0.0;
+  long vx_n = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < set.log.problems.size(); ++i) {
       const aerobat::apps::RecordedProblem& p = set.log.problems[i];
@@ -380,6 +383,8 @@ void BM_RecordedProblems(benchmark::State& state, const std::string& file, pl::T
       feasible += r.feasible ? 1 : 0;
       iterations += r.stats.iterations;
       if (r.feasible) {
+        for (std::size_t k = 1; k < r.trajectory.x.size(); ++k) vx_sum += r.trajectory.x[k][core::sx::kVel];
+        vx_n += static_cast<long>(r.trajectory.x.size()) - 1;
         visibility += r.stats.visibility;
         first_feasible += r.stats.visibility_first_feasible;
       }
@@ -389,6 +394,7 @@ void BM_RecordedProblems(benchmark::State& state, const std::string& file, pl::T
   state.counters["problems"] = static_cast<double>(set.log.problems.size());
   state.counters["success_rate"] = static_cast<double>(feasible) / static_cast<double>(std::max(1L, solves));
   state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(std::max(1L, solves));
+  state.counters["vx_mps"] = vx_sum / static_cast<double>(std::max(1L, vx_n));
   if (cost) {
     state.counters["visibility"] = visibility / static_cast<double>(std::max(1L, feasible));
     state.counters["visibility_gain"] = first_feasible > 0.0 ? visibility / first_feasible : 0.0;
