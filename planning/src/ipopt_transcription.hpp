@@ -42,8 +42,12 @@
 ///
 /// Determinism: no time limit is given to Ipopt; with a clock, max_solve_ms (and
 /// visibility.max_ms for the cost run) end a run from the per-iteration callback on that
-/// clock; without one (lockstep) iteration caps alone end it and the result is the same for
-/// the same inputs, bit for bit.
+/// clock; without one (lockstep) iteration caps alone end it. Repeated solves in one process
+/// give bit-identical results (tests), but not always across processes: in full-stack
+/// flights results have differed in the last digit between runs of one binary (the default
+/// mission, from t ≈ 16.6 s), after which the closed loop diverges. Unexplained; likely
+/// alignment-dependent kernels in the BLAS under MUMPS (ATLAS here) with heap addresses that
+/// vary between runs of the multi-threaded stack. The Ceres backend has no such dependence.
 
 #include <memory>
 
