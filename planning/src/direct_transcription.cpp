@@ -344,16 +344,10 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   obstacles_.z_low_m = options_.floor_m + radius_;
   obstacles_.z_high_m = options_.ceiling_m - radius_;
 
-  if (!problem.x_initial.allFinite() || !problem.x_final.allFinite() || !problem.u_guess.allFinite()) {
-    st.message = "initial state, final state or input guess is not finite";
-    st.solve_ms = elapsedMs();
-    return result;
-  }
   detail::SeedContext ctx{dynamics_, options_, n_, obstacles_.z_low_m, obstacles_.z_high_m};
   detail::Bounds bounds;
-  const core::StateVector x_final = detail::unwrapToward(problem.x_final, problem.x_initial);
-  if (!detail::makeBounds(ctx, problem.x_initial, x_final,
-                          problem.at_goal ? options_.goal_box : options_.final_box, bounds, st.message)) {
+  core::StateVector x_final;
+  if (!detail::prepareSolve(ctx, problem, x_final, bounds, st.message)) {
     st.solve_ms = elapsedMs();
     return result;
   }

@@ -133,6 +133,17 @@ bool makeBounds(const SeedContext& ctx, const core::StateVector& x_initial, cons
   return true;
 }
 
+bool prepareSolve(const SeedContext& ctx, const TranscriptionProblem& problem, core::StateVector& x_final,
+                  Bounds& bounds, std::string& message) {
+  if (!problem.x_initial.allFinite() || !problem.x_final.allFinite() || !problem.u_guess.allFinite()) {
+    message = "initial state, final state or input guess is not finite";
+    return false;
+  }
+  x_final = unwrapToward(problem.x_final, problem.x_initial);
+  return makeBounds(ctx, problem.x_initial, x_final,
+                    problem.at_goal ? ctx.options.goal_box : ctx.options.final_box, bounds, message);
+}
+
 void coldSeed(const SeedContext& ctx, const TranscriptionProblem& problem, const core::StateVector& x_final,
               std::vector<KnotVector>& z, double& h) {
   const int n = ctx.intervals;

@@ -39,6 +39,12 @@ bool makeBounds(const SeedContext& ctx, const core::StateVector& x_initial, cons
                 const StateBox& final_box,
                 Bounds& bounds, std::string& message);
 
+/// What both backends start a solve with: `x_final` (problem.x_final unwrapped toward x_i) and
+/// the bounds (problem.at_goal picks options.goal_box). False (with `message`) when a state or
+/// the input guess is not finite or the final box misses the state bounds.
+bool prepareSolve(const SeedContext& ctx, const TranscriptionProblem& problem, core::StateVector& x_final,
+                  Bounds& bounds, std::string& message);
+
 /// Straight interpolation x_i → x_f (positions along the guide when given), u = u_guess.
 void coldSeed(const SeedContext& ctx, const TranscriptionProblem& problem, const core::StateVector& x_final,
               std::vector<KnotVector>& z, double& h);
