@@ -1,6 +1,7 @@
 aerobat_add_module(core
   SOURCES
     src/config.cpp
+    src/fault_spec.cpp
     src/pose_extrapolation.cpp
     src/random.cpp
     src/trajectory.cpp

@@ -142,6 +142,21 @@ OverrunInjection parseInjection(const std::string& text) {
   return inj;
 }
 
+core::FaultSpec parseFaultInjection(const std::string& text) {
+  try {
+    return core::parseFault(text);
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    // An unknown kind: overrun is allowed too.
+    const std::string unknown = "(allowed: ";
+    const auto at = what.find(unknown);
+    if (what.find("': unknown fault '") != std::string::npos && at != std::string::npos) {
+      throw ConfigError("--inject " + what.substr(0, at + unknown.size()) + "overrun, " + what.substr(at + unknown.size()));
+    }
+    throw ConfigError("--inject " + what);
+  }
+}
+
 RunArgs parseRunArgs(const std::vector<std::string>& args) {
   RunArgs r;
   ArgCursor c(args);
@@ -164,7 +179,12 @@ RunArgs parseRunArgs(const std::vector<std::string>& args) {
       r.sets.push_back(c.value(a));
       checkSet(r.sets.back());
     } else if (a == "--inject") {
-      r.injections.push_back(parseInjection(c.value(a)));
+      const std::string& v = c.value(a);
+      if (v == "overrun" || v.rfind("overrun:", 0) == 0) {
+        r.injections.push_back(parseInjection(v));
+      } else {
+        r.faults.push_back(parseFaultInjection(v));
+      }
     } else if (a == "--no-dds") {
       r.no_dds = true;
     } else if (a == "--print-wiring" || a == "--print-wiring=text") {
@@ -402,8 +422,8 @@ const char* usageText() {
 
 usage:
   aerobat run [MISSION.yaml] [--clock realtime|lockstep] [--seed N] [--out DIR]
-              [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--no-dds] [--quiet]
-              [--record-problems FILE] [--print-wiring[=text|mermaid]]
+              [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--inject FAULT]...
+              [--no-dds] [--quiet] [--record-problems FILE] [--print-wiring[=text|mermaid]]
   aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
               [--jobs J] [--seed N] --out DIR
               [--backend local|slurm] [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-arg ARG]...
@@ -419,6 +439,12 @@ the start; summary.json, timing.csv, map.bt, report.svg at the end). A run stopp
 SIGTERM, SIGHUP or SIGQUIT writes its outputs and exits 128 + the signal (130, 143, 129, 131).
 `summarize DIR` rebuilds DIR/summary.json from a run that died before writing it (outcome
 `incomplete` unless its events say how it ended).
+`run --inject FAULT` injects a run-time fault (T, S in s of flight time, A in m/s², G in rad/s,
+M in ms), as the mission key `faults: [FAULT, ...]` does: camera_blackout:at=T:for=S,
+imu_spike:at=T:accel=A:gyro=G, imu_bias_step:at=T:accel=A:gyro=G, frame_delay:at=T:for=S:ms=M,
+lidar_dropout:at=T:for=S, planner_infeasible:at=T:cycles=K, sim_stall:at=T:ms=M. Each writes a
+`fault` event when it starts and when it ends. `--set faults=F1;F2` or `--vary faults=F1,F2,none`
+sweep them (`;` joins several faults into one value).
 `run --record-problems FILE` writes every planning problem of the flight (JSON Lines) for
 replay by tests and benchmarks.
 `campaign --backend slurm` submits the runs as Slurm job arrays (one run per array task) and

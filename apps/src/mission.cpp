@@ -51,6 +51,44 @@ void readMapping(const ConfigNode& root, Mission& m) {
   }
 }
 
+/// faults: a list of fault strings, or one string of faults joined by ';' (what `--set` and
+/// `--vary` pass: a YAML list's commas would split a --vary list), or `none`.
+void readFaults(const ConfigNode& root, Mission& m) {
+  if (!root.has("faults")) return;
+  const YAML::Node node = root.get<YAML::Node>("faults", YAML::Node());
+  std::vector<std::string> entries;
+  if (node.IsScalar()) {
+    std::istringstream is(node.Scalar());
+    for (std::string item; std::getline(is, item, ';');) {
+      const auto b = item.find_first_not_of(" \t");
+      entries.push_back(b == std::string::npos ? "" : item.substr(b, item.find_last_not_of(" \t") - b + 1));
+    }
+    if (!node.Scalar().empty() && node.Scalar().back() == ';') entries.emplace_back();
+    if (entries.size() == 1 && entries[0] == "none") entries.clear();
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) {
+      if (!item.IsScalar()) root.fail("faults", "every entry must be a string such as camera_blackout:at=8:for=1");
+      entries.push_back(item.Scalar());
+    }
+  } else if (!node.IsNull()) {
+    root.fail("faults", "expected a list of faults, e.g. [\"camera_blackout:at=8:for=1\"] (allowed: " +
+                            core::faultGrammars() + ")");
+  }
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (entries[i].empty()) root.fail("faults", "entry " + std::to_string(i + 1) + " is empty");
+    try {
+      m.faults.push_back(core::parseFault(entries[i]));
+    } catch (const ConfigError& e) {
+      root.fail("faults", e.what());
+    }
+    if (core::nsToSeconds(m.faults.back().at_ns) >= m.time_limit_s) {
+      std::ostringstream os;
+      os << "'" << entries[i] << "': at is not before the mission's time limit (" << m.time_limit_s << " s)";
+      root.fail("faults", os.str());
+    }
+  }
+}
+
 }  // namespace
 
 Mission loadMission(const std::filesystem::path& path, const std::vector<std::string>& sets,
@@ -102,6 +140,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.dds.task_stats_hz = dds.getNumber("task_stats_hz", 2.0, 0.1, 100.0);
   m.dds.map_hz = dds.getNumber("map_hz", 1.0, 0.1, 100.0);
   readTasks(root, m);
+  readFaults(root, m);
   // Aliases the thesis' vocabulary uses: planner.rate_hz and control.rate_hz set the task rates.
   for (const auto& [block, task] : {std::pair{"planner", "planning"}, std::pair{"control", "control"}}) {
     const ConfigNode b = root.child(block);
@@ -196,6 +235,7 @@ std::string Mission::describe() const {
        << nmpc.geometry.rrt.radius_m << " m, transcription radius " << nmpc.transcription.obstacle_radius_m << " m)\n";
   }
   for (const auto& n : kTaskNames) os << "  task " << tasks.at(n).describe() << "\n";
+  for (const auto& f : faults) os << "  fault " << f.text() << "\n";
   return os.str();
 }
 

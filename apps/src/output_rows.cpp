@@ -82,6 +82,9 @@ void writeEventLine(std::ostream& f, const core::Event& e) {
   if (e.kind == core::EventKind::kDeadlineMiss || e.kind == core::EventKind::kOverrun) {
     w.field("exec_ms", core::nsToMs(e.exec_ns)).field("deadline_ms", core::nsToMs(e.deadline_ns));
   }
+  if (e.kind == core::EventKind::kFault) {
+    w.field("fault", std::string(core::name(e.fault))).field("phase", std::string(core::name(e.fault_phase)));
+  }
   w.field("value", e.value).field("detail", std::string(e.detailText())).endObject();
   f << w.str() << "\n";
 }

@@ -13,6 +13,10 @@ PlanningTask::PlanningTask(const middleware::TaskConfig& config, Options options
       o_(std::move(options)),
       ports_(std::move(ports)),
       planner_(o_.airframe, o_.nmpc, o_.seed),
+      faults_(o_.faults),
+      report_([this](const core::FaultSpec& f, core::FaultPhase phase, core::TimeNs t) {
+        emitFaultEvent(ports_.events, f, phase, t, "planning", cycle_);
+      }),
       frontier_search_(o_.nmpc.frontier.search) {
   frontier_horizon_ = o_.nmpc.geometry.horizon.method != planning::HorizonMethod::kTime;
 }
@@ -80,6 +84,7 @@ std::shared_ptr<RecordedProblem> PlanningTask::recordedProblem(const planning::P
 
 void PlanningTask::step(core::TimeNs t_release_ns) {
   ++cycle_;
+  t_last_release_ns_ = t_release_ns;
   MapPtr map;
   if (ports_.map.tryRead(map) && map) map_ = std::move(map);
   const auto est = ports_.estimate.read();
@@ -118,6 +123,11 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   req.command.control_period_s = o_.control_period_s;
 
   auto result = std::make_unique<planning::PlanResult>(planner_.plan(req));
+  if (!faults_.empty() && faults_.discard(t_release_ns, report_)) {
+    // As if the planner had rejected it: no policy, no warm start from it next cycle.
+    result->feasible = false;
+    result->failure = "injected fault: planner_infeasible";
+  }
   pending_record_ = record(*result, est.value);
   if (o_.record_problems && result->transcription.al_rounds > 0) {
     pending_record_->problem = recordedProblem(*result, planning_map, known_field.has_value(), est.value, t_release_ns);
@@ -131,6 +141,10 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
               result->transcription.max_defect, cycle_);
   }
   last_ = std::move(result);
+}
+
+void PlanningTask::finish() {
+  if (!faults_.empty()) faults_.endAll(t_last_release_ns_, report_);
 }
 
 void PlanningTask::commit(core::TimeNs t_visible_ns) {

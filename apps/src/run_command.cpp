@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "aerobat/apps/flight_recorder.hpp"
 #include "aerobat/apps/problem_log.hpp"
@@ -106,7 +108,14 @@ TimingHistogram histogramOf(const middleware::LatencyHistogram& h) {
 
 }  // namespace
 
-RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* log_out, FlightRecorder* recorder) {
+RunSummary flyMission(const Mission& mission_file, const RunArgs& args, FlightLog* log_out, FlightRecorder* recorder) {
+  // --inject faults join the mission's own `faults`.
+  std::optional<Mission> with_faults;
+  if (!args.faults.empty()) {
+    with_faults.emplace(mission_file);
+    with_faults->faults.insert(with_faults->faults.end(), args.faults.begin(), args.faults.end());
+  }
+  const Mission& mission = with_faults ? *with_faults : mission_file;
   // The planner's wall-clock caps run on this clock in real time. Virtual time passes none:
   // caps would make results depend on the machine's load; iteration caps alone end the
   // solves, so one seed gives bit-identical runs.
@@ -149,6 +158,10 @@ RunSummary flyMission(const Mission& mission, const RunArgs& args, FlightLog* lo
   for (const auto& inj : args.injections) {
     executor->injectOverrun(inj.task, static_cast<std::uint64_t>(inj.every),
                             static_cast<core::TimeNs>(inj.extra_ms * static_cast<double>(core::kNsPerMs)));
+  }
+  // sim_stall acts where the real one would: in the sim task's step (the sim reports it).
+  for (const auto& f : mission.faults) {
+    if (f.kind == core::FaultKind::kSimStall) executor->injectStall("sim", f.at_ns, f.delay_ns);
   }
   executor->setStartedCallback([&](const middleware::Executor& e) {
     if (args.quiet) return;
@@ -219,6 +232,14 @@ int runCommand(const RunArgs& args) {
     for (const auto& n : kTaskNames) known |= n == inj.task;
     if (!known) {
       throw core::ConfigError("--inject: unknown task '" + inj.task + "' (allowed: " + core::joinWords(kTaskNames) + ")");
+    }
+  }
+  for (const auto& f : args.faults) {
+    if (core::nsToSeconds(f.at_ns) >= mission.time_limit_s) {
+      std::ostringstream os;
+      os << "--inject '" << f.text() << "': at is not before the mission's time limit (" << mission.time_limit_s
+         << " s)";
+      throw core::ConfigError(os.str());
     }
   }
   if (args.print_wiring != RunArgs::PrintWiring::kNone) {

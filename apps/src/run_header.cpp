@@ -23,6 +23,8 @@ RunHeader runHeaderOf(const Mission& mission, const RunArgs& args) {
   std::error_code ec;
   h.world_path = std::filesystem::absolute(mission.world_path, ec);
   if (ec) h.world_path = mission.world_path;
+  for (const auto& f : mission.faults) h.faults.push_back(f.text());
+  for (const auto& f : args.faults) h.faults.push_back(f.text());
   return h;
 }
 
@@ -37,8 +39,13 @@ void writeRunHeader(const std::filesystem::path& dir, const RunHeader& h) {
   w.key("goal").beginArray().value(h.goal_W.x()).value(h.goal_W.y()).value(h.goal_W.z()).endArray();
   w.field("goal_tolerance_m", h.goal_tolerance_m)
       .field("time_limit_s", h.time_limit_s)
-      .field("world", h.world_path.string())
-      .endObject();
+      .field("world", h.world_path.string());
+  if (!h.faults.empty()) {
+    w.key("faults").beginArray();
+    for (const auto& f : h.faults) w.value(f);
+    w.endArray();
+  }
+  w.endObject();
   writeFileAtomically(dir / "run.json", w.str() + "\n");
 }
 
@@ -69,6 +76,7 @@ RunHeader readRunHeader(const std::filesystem::path& path) {
     h.goal_tolerance_m = j.at("goal_tolerance_m").get<double>();
     h.time_limit_s = j.at("time_limit_s").get<double>();
     h.world_path = j.at("world").get<std::string>();
+    if (j.contains("faults")) h.faults = j.at("faults").get<std::vector<std::string>>();
   } catch (const nlohmann::json::exception& e) {
     throw core::ConfigError(path.string() + ": not a run header (" + e.what() + ")");
   }

@@ -63,7 +63,8 @@ SimTask::Options simOptions(const Mission& m) {
           .imu = m.imu,
           .lidar = m.lidar,
           .camera = m.camera,
-          .seed = m.seed};
+          .seed = m.seed,
+          .faults = m.faults};
 }
 
 MappingTask::Options mappingOptions(const Mission& m) {
@@ -97,7 +98,8 @@ PlanningTask::Options planningOptions(const Mission& m, const core::WallClock* b
                           .u_trim = m.trim.u,
                           .input_limits = m.input_limits,
                           .control_period_s = 1.0 / m.task("control").rateHz(),
-                          .record_problems = record_problems};
+                          .record_problems = record_problems,
+                          .faults = m.faults};
   if (m.prediction_s > 0.0) {
     // Perfect map prediction simulates the sensor against the true world (thesis §6.4.2): the
     // one way the true world reaches an algorithm module, through the app's view of the sim.

@@ -1,5 +1,6 @@
 #include "aerobat/middleware/executor.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "aerobat/core/config.hpp"
@@ -29,6 +30,24 @@ void Executor::injectOverrun(const std::string& task_name, std::uint64_t every_k
   }
   throw core::ConfigError("inject: unknown task '" + task_name + "' (allowed: " + core::joinWords(names) +
                           ")");
+}
+
+void Executor::injectStall(const std::string& task_name, core::TimeNs at_ns, core::TimeNs extra_ns) {
+  if (started_) throw std::logic_error("Executor::injectStall() after run() started");
+  if (at_ns < 0) throw core::ConfigError("stall " + task_name + ": the time must be >= 0");
+  if (extra_ns < 0) throw core::ConfigError("stall " + task_name + ": extra time must be >= 0");
+  std::vector<std::string> names;
+  for (auto& s : slots_) {
+    if (s->task->name() == task_name) {
+      auto& stalls = s->stalls;
+      const auto pos = std::upper_bound(stalls.begin(), stalls.end(), at_ns,
+                                        [](core::TimeNs t, const Slot::Stall& st) { return t < st.at_ns; });
+      stalls.insert(pos, Slot::Stall{at_ns, extra_ns});
+      return;
+    }
+    names.push_back(s->task->name());
+  }
+  throw core::ConfigError("stall: unknown task '" + task_name + "' (allowed: " + core::joinWords(names) + ")");
 }
 
 void Executor::setStartedCallback(std::function<void(const Executor&)> callback) {

@@ -70,7 +70,7 @@ bool LockstepExecutor::releaseCycle(Slot& s, Pending& p) {
     return false;
   }
   p.measured_ns = MonotonicClock::rawNs() - t0;
-  p.virtual_exec_ns = injectedExtraNs(s, p.cycle);
+  p.virtual_exec_ns = takeInjectedNs(s, p.cycle, t_release);
   const core::TimeNs wait_ns = s.task->outputsAtRelease()
                                    ? p.virtual_exec_ns
                                    : std::max(s.task->config().deadline_ns, p.virtual_exec_ns);

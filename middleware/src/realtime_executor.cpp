@@ -56,7 +56,7 @@ void RealtimeExecutor::taskLoop(std::size_t i, core::TimeNs duration_ns) {
     const core::TimeNs t_start_ns = clock_.now();
     ++cycle;
     task.step(t_release_ns);
-    const core::TimeNs extra_ns = injectedExtraNs(s, cycle);
+    const core::TimeNs extra_ns = takeInjectedNs(s, cycle, t_release_ns);
     if (extra_ns > 0) sleepUntilAbs(MonotonicClock::rawNs() + extra_ns);
     task.commit(clock_.now());
     const core::TimeNs t_end_ns = clock_.now();

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "aerobat/core/config.hpp"
 #include "aerobat/core/random.hpp"
 #include "aerobat/middleware/deadline_monitor.hpp"
 #include "aerobat/middleware/mailbox.hpp"
@@ -82,6 +83,50 @@ TEST(LockstepExecutor, OverrunsSkipExactlyTheReleasesRunOver) {
   }
   EXPECT_EQ(test::eventsOf(events, EventKind::kDeadlineMiss, "victim").size(), 8U);
   EXPECT_EQ(victim.contractViolations(), 0);
+}
+
+TEST(LockstepExecutor, AStallHitsOnlyTheFirstReleaseAtOrAfterItsTime) {
+  LockstepExecutor exec;
+  CountingTask victim(TaskConfig::make("victim", 100.0, 10.0));  // period 10 ms
+  DeadlineMonitor monitor(exec);
+  exec.add(victim);
+  exec.add(monitor);
+  // 505 ms is between releases: the one at 510 ms stalls for 300 ms (30 periods), once.
+  exec.injectStall("victim", 505 * kNsPerMs, 300 * kNsPerMs);
+  exec.run(2000 * kNsPerMs);
+
+  const TaskStats& vs = *exec.findStats("victim");
+  EXPECT_EQ(vs.deadlineMisses(), 1U);
+  EXPECT_EQ(vs.overruns(), 29U);        // the releases from 520 to 800 ms
+  EXPECT_EQ(vs.cycles(), 200U - 29U);
+  const auto events = test::drainEvents(monitor);
+  const auto misses = test::eventsOf(events, EventKind::kDeadlineMiss, "victim");
+  ASSERT_EQ(misses.size(), 1U);
+  EXPECT_EQ(misses[0].t_ns, 510 * kNsPerMs);
+  EXPECT_EQ(misses[0].cycle, 52U);
+  EXPECT_DOUBLE_EQ(misses[0].value, 290.0);  // ms late
+  const auto overruns = test::eventsOf(events, EventKind::kOverrun, "victim");
+  ASSERT_EQ(overruns.size(), 1U);
+  EXPECT_DOUBLE_EQ(overruns[0].value, 29.0);
+  EXPECT_EQ(victim.contractViolations(), 0);
+}
+
+TEST(LockstepExecutor, StallsAddUpOnOneCycleAndRejectBadArguments) {
+  LockstepExecutor exec;
+  CountingTask victim(TaskConfig::make("victim", 100.0, 10.0));
+  DeadlineMonitor monitor(exec);
+  exec.add(victim);
+  exec.add(monitor);
+  EXPECT_THROW(exec.injectStall("nope", 0, kNsPerMs), core::ConfigError);
+  EXPECT_THROW(exec.injectStall("victim", -1, kNsPerMs), core::ConfigError);
+  EXPECT_THROW(exec.injectStall("victim", 0, -1), core::ConfigError);
+  exec.injectStall("victim", 100 * kNsPerMs, 15 * kNsPerMs);
+  exec.injectStall("victim", 95 * kNsPerMs, 15 * kNsPerMs);  // both land on the release at 100 ms
+  exec.run(500 * kNsPerMs);
+  const auto misses = test::eventsOf(test::drainEvents(monitor), EventKind::kDeadlineMiss, "victim");
+  ASSERT_EQ(misses.size(), 1U);
+  EXPECT_EQ(misses[0].t_ns, 100 * kNsPerMs);
+  EXPECT_DOUBLE_EQ(misses[0].value, 20.0);  // 30 ms, 10 ms deadline
 }
 
 /// Publishes its release time through a mailbox, in commit().

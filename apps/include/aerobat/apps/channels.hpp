@@ -12,6 +12,7 @@
 #include "aerobat/apps/wiring.hpp"
 #include "aerobat/control/tvlqr_policy.hpp"
 #include "aerobat/core/event.hpp"
+#include "aerobat/core/fault_spec.hpp"
 #include "aerobat/core/sensor_data.hpp"
 #include "aerobat/estimation/feature_frame.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
@@ -71,6 +72,22 @@ inline void emitEvent(EventWriter& q, core::EventKind kind, core::TimeNs t_ns, s
   e.value = value;
   e.setTask(task);
   e.setDetail(detail);
+  (void)q.tryPush(e);
+}
+
+/// Push the `fault` event of `fault`'s start or end (its detail: the fault as spelled, e.g.
+/// camera_blackout:at=8:for=1). Not on a hot path: the text is built only when a fault changes.
+inline void emitFaultEvent(EventWriter& q, const core::FaultSpec& fault, core::FaultPhase phase, core::TimeNs t_ns,
+                           std::string_view task, std::uint64_t cycle) {
+  core::Event e;
+  e.kind = core::EventKind::kFault;
+  e.t_ns = t_ns;
+  e.cycle = cycle;
+  e.fault = fault.kind;
+  e.fault_phase = phase;
+  e.value = core::nsToSeconds(fault.at_ns);
+  e.setTask(task);
+  e.setDetail(fault.text());
   (void)q.tryPush(e);
 }
 

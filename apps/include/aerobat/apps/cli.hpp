@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "aerobat/core/fault_spec.hpp"
 #include "aerobat/core/modes.hpp"
 #include "aerobat/core/time.hpp"
 
@@ -34,6 +35,8 @@ struct RunArgs {
   std::string record_problems;     ///< --record-problems FILE: the planning problems (problem_log.hpp); empty: none
   std::vector<std::string> sets;   ///< key=value overrides, in order
   std::vector<OverrunInjection> injections;
+  /// --inject KIND:key=value:... (core/fault_spec.hpp): added to the mission's `faults`.
+  std::vector<core::FaultSpec> faults;
   bool no_dds = false;
   bool quiet = false;
   /// --print-wiring[=text|mermaid]: print the stack's wiring and exit without flying.
@@ -105,6 +108,9 @@ using CommandLine = std::variant<HelpArgs, RunArgs, CampaignArgs, MonitorArgs, R
 [[nodiscard]] TrimArgs parseTrimArgs(const std::vector<std::string>& args);
 [[nodiscard]] SummarizeArgs parseSummarizeArgs(const std::vector<std::string>& args);
 [[nodiscard]] OverrunInjection parseInjection(const std::string& text);
+/// One `--inject` value that is not an overrun: a fault (core::parseFault), its error said as
+/// `--inject 'TEXT': ...`.
+[[nodiscard]] core::FaultSpec parseFaultInjection(const std::string& text);
 
 /// The usage text printed by `aerobat --help`.
 [[nodiscard]] const char* usageText();

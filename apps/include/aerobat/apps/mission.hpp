@@ -16,6 +16,7 @@
 
 #include "aerobat/apps/task_defaults.hpp"
 #include "aerobat/control/tvlqr_policy.hpp"
+#include "aerobat/core/fault_spec.hpp"
 #include "aerobat/core/modes.hpp"
 #include "aerobat/estimation/estimator_options.hpp"
 #include "aerobat/mapping/mapping_options.hpp"
@@ -87,6 +88,8 @@ struct Mission {
   double estimation_margin_m = 0.0;
   DdsOptions dds;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
+  /// faults: run-time faults to inject (fault_spec.hpp), in the order given; `--inject` adds more.
+  std::vector<core::FaultSpec> faults;
 
   // Resolved at load time.
   std::shared_ptr<const sim::World> world;

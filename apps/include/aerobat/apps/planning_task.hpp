@@ -26,6 +26,7 @@
 #include <memory>
 
 #include "aerobat/apps/channels.hpp"
+#include "aerobat/apps/planner_faults.hpp"
 #include "aerobat/core/wall_clock.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_predictor.hpp"
@@ -55,6 +56,8 @@ class PlanningTask final : public middleware::Task {
     control::InputLimits input_limits;
     double control_period_s = 0.01;
     bool record_problems = false;  ///< attach each cycle's problem to its PlanRecord (problem_log.hpp)
+    /// Injected faults; only planner_infeasible acts here (planner_faults.hpp).
+    std::vector<core::FaultSpec> faults;
   };
   struct Ports {
     middleware::MailboxReader<MapPtr> map;
@@ -67,6 +70,8 @@ class PlanningTask final : public middleware::Task {
   PlanningTask(const middleware::TaskConfig& config, Options options, Ports ports);
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
+  /// Ends a planner_infeasible fault still active (its `fault` end event).
+  void finish() override;
 
  private:
   /// The planning map for this cycle: the current snapshot or its prediction.
@@ -89,6 +94,9 @@ class PlanningTask final : public middleware::Task {
   std::shared_ptr<PlanRecord> pending_record_;
   PolicyPtr pending_policy_;
   std::uint64_t cycle_ = 0;
+  core::TimeNs t_last_release_ns_ = 0;
+  PlannerFaults faults_;
+  PlannerFaults::Report report_;
 
   // Observed-map additions (thesis §6.3–6.4).
   bool frontier_horizon_ = false;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -25,6 +26,8 @@ struct RunHeader {
   double goal_tolerance_m = 0.0;
   double time_limit_s = 0.0;
   std::filesystem::path world_path;  ///< absolute: the clearance is measured against it
+  /// The injected faults as spelled (mission `faults`, then `--inject`); written only when any.
+  std::vector<std::string> faults;
 };
 
 [[nodiscard]] RunHeader runHeaderOf(const Mission& mission, const RunArgs& args);

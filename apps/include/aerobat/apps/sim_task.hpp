@@ -12,6 +12,7 @@
 #include <string>
 
 #include "aerobat/apps/channels.hpp"
+#include "aerobat/apps/sim_faults.hpp"
 #include "aerobat/core/modes.hpp"
 #include "aerobat/core/random.hpp"
 #include "aerobat/middleware/task.hpp"
@@ -43,6 +44,8 @@ class SimTask final : public middleware::Task {
     sim::LidarOptions lidar;
     sim::CameraOptions camera;
     unsigned long seed = 1;
+    /// Injected faults (sim_faults.hpp); those that do not act in the sim are ignored.
+    std::vector<core::FaultSpec> faults;
   };
   /// Unconnected sensor ports are not produced (no consumer in this mission).
   struct Ports {
@@ -64,6 +67,8 @@ class SimTask final : public middleware::Task {
   void step(core::TimeNs t_release_ns) override;
   void commit(core::TimeNs t_visible_ns) override;
   [[nodiscard]] bool outputsAtRelease() const noexcept override { return true; }
+  /// Ends the faults still active (their `fault` end events).
+  void finish() override;
 
   /// Any thread after run(); while running, a relaxed snapshot.
   [[nodiscard]] Outcome outcome() const noexcept { return outcome_.load(std::memory_order_acquire); }
@@ -75,6 +80,9 @@ class SimTask final : public middleware::Task {
 
  private:
   void finishFlight(Outcome o, core::TimeNs t_ns, std::string_view detail);
+  /// The camera's frame of this step, through the faults (black, or held back for later).
+  void sampleCamera(core::TimeNs t_release_ns, const Eigen::Vector3d& p_W, double yaw);
+  void reportFault(const core::FaultSpec& f, core::FaultPhase phase, core::TimeNs t_ns);
 
   Options o_;
   Ports ports_;
@@ -87,9 +95,12 @@ class SimTask final : public middleware::Task {
   sim::LandmarkFrame landmark_frame_;
   FeatureFramePtr landmarks_;
   core::TimeNs next_landmarks_ns_ = 0;
+  SimFaults faults_;
+  SimFaults::Report report_;
 
   core::StateVector x_;
   core::InputVector u_;          ///< command held since the last step (clamped)
+  core::InputVector u_held_;     ///< the command applied in the last step (a stall's gap holds its throttle)
   core::TimeNs t_last_ns_ = -1;  ///< last release
   std::uint64_t cycle_ = 0;
   int imu_every_ = 1, lidar_every_ = 1;
@@ -107,6 +118,7 @@ class SimTask final : public middleware::Task {
   core::LidarScan scan_;
   bool have_scan_ = false;
   FramePtr frame_;
+  std::vector<FramePtr> late_frames_;  ///< frame_delay: held frames due at this step, oldest first
   std::uint64_t seq_ = 0;
 };
 

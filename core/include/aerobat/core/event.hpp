@@ -11,6 +11,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include "aerobat/core/fault_kind.hpp"
 #include "aerobat/core/time.hpp"
 
 namespace aerobat::core {
@@ -28,6 +29,7 @@ enum class EventKind : std::uint8_t {
   kQueueFull,        ///< a stream queue rejected items
   kInfo,             ///< anything else worth a line
   kAborted,          ///< a signal stopped the run (value: the signal number)
+  kFault,            ///< an injected fault started or ended (Event::fault, Event::fault_phase)
 };
 
 /// Stable lower-case name for files and topics.
@@ -45,6 +47,7 @@ constexpr std::string_view eventKindName(EventKind k) noexcept {
     case EventKind::kQueueFull: return "queue_full";
     case EventKind::kInfo: return "info";
     case EventKind::kAborted: return "aborted";
+    case EventKind::kFault: return "fault";
   }
   return "unknown";
 }
@@ -61,6 +64,8 @@ struct Event {
   TimeNs deadline_ns = 0;               ///< relative deadline (misses)
   double value = 0.0;                   ///< kind-specific figure (e.g. defect, distance)
   std::array<char, kDetailLen> detail{};  ///< short free text, NUL-terminated
+  FaultKind fault = FaultKind::kNone;     ///< kFault: which fault
+  FaultPhase fault_phase = FaultPhase::kStart;  ///< kFault: its start or its end
 
   void setTask(std::string_view name) noexcept { copyText(task.data(), kNameLen, name); }
   void setDetail(std::string_view text) noexcept { copyText(detail.data(), kDetailLen, text); }

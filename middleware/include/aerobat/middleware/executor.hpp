@@ -13,7 +13,7 @@
 /// Both share the release grid and overrun policy (release_grid.hpp), the statistics
 /// (task_stats.hpp) and the per-task miss queues read by the DeadlineMonitor.
 ///
-/// Threads: add(), injectOverrun(), setStartedCallback() and run() from one controlling
+/// Threads: add(), injectOverrun(), injectStall(), setStartedCallback() and run() from one controlling
 /// thread (the "main" thread), before/for the run; requestStop() and stopRequested() from any
 /// thread or a signal handler; the read accessors (task(), stats(), snapshots()) from any
 /// thread once the tasks are added; missQueue(i) is consumed by exactly one consumer (the
@@ -67,6 +67,13 @@ class Executor {
   /// are exact. Throws core::ConfigError for an unknown task, every_k == 0 or extra_ns < 0.
   void injectOverrun(const std::string& task_name, std::uint64_t every_k, core::TimeNs extra_ns);
 
+  /// Main thread, before run(). Fault injection, once: the first cycle of `task_name` released
+  /// at or after run time `at_ns` spends `extra_ns` more in its execution window, as
+  /// injectOverrun's cycles do (realtime sleeps, lockstep adds virtual time). Several stalls
+  /// of one task add up when they fall on one cycle. Throws core::ConfigError for an unknown
+  /// task or a negative time.
+  void injectStall(const std::string& task_name, core::TimeNs at_ns, core::TimeNs extra_ns);
+
   /// Main thread, before run(). `callback(*this)` runs once on the run() thread when every
   /// task's thread is set up and before the first release: print setupReport() there.
   void setStartedCallback(std::function<void(const Executor&)> callback);
@@ -115,14 +122,26 @@ class Executor {
     ReleaseGrid grid;
     std::uint64_t inject_every = 0;  ///< 0: no injection
     core::TimeNs inject_extra_ns = 0;
+    struct Stall {
+      core::TimeNs at_ns = 0;
+      core::TimeNs extra_ns = 0;
+    };
+    std::vector<Stall> stalls;     ///< injectStall, by at_ns
+    std::size_t next_stall = 0;    ///< first stall not yet taken (the task's executor thread)
     std::exception_ptr error;  ///< first exception of this task's thread
   };
 
   [[nodiscard]] Slot& slot(std::size_t i) noexcept { return *slots_[i]; }
 
-  /// Extra execution time injected into `cycle` (1-based) of `s`, 0 for most cycles.
-  [[nodiscard]] static core::TimeNs injectedExtraNs(const Slot& s, std::uint64_t cycle) noexcept {
-    return (s.inject_every != 0 && cycle % s.inject_every == 0) ? s.inject_extra_ns : 0;
+  /// Executor thread of `s`. Extra execution time injected into `cycle` (1-based) of `s`,
+  /// released at `t_release_ns`: its overrun injection and the stalls due (taken, once); 0 for
+  /// most cycles.
+  [[nodiscard]] static core::TimeNs takeInjectedNs(Slot& s, std::uint64_t cycle, core::TimeNs t_release_ns) noexcept {
+    core::TimeNs extra = (s.inject_every != 0 && cycle % s.inject_every == 0) ? s.inject_extra_ns : 0;
+    for (; s.next_stall < s.stalls.size() && s.stalls[s.next_stall].at_ns <= t_release_ns; ++s.next_stall) {
+      extra += s.stalls[s.next_stall].extra_ns;
+    }
+    return extra;
   }
 
   /// Executor thread of `s`. Accounts one finished cycle (statistics, miss and overrun

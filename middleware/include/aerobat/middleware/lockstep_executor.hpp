@@ -7,7 +7,7 @@
 /// release_grid.hpp) and its commits. A release calls step(t_release); the commit follows at
 ///   release + max(deadline, virtual exec)      normal tasks (never earlier than real time)
 ///   release + virtual exec                     tasks whose outputsAtRelease() is true
-/// Virtual execution time is the injected extra time of that cycle (injectOverrun), else 0,
+/// Virtual execution time is the injected extra time of that cycle (injectOverrun, injectStall), else 0,
 /// so injected misses (virtual exec > deadline) and overruns are exact. Order at equal
 /// times: all commits first, then releases; among commits or among releases, add order. So
 /// an output committed at t is seen by every task released at t, and a sim task added first
