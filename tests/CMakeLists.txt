@@ -22,7 +22,8 @@ set(AEROBAT_REALTIME_CPU_TESTS
   integration_mapping_flight_test
   integration_run_command_test
   integration_campaign_command_test     # campaigns of two runs at a time
-  integration_flight_recorder_test)     # real-time runs killed and signalled
+  integration_flight_recorder_test      # real-time runs killed and signalled
+  integration_fault_flight_test)        # lockstep flights with faults, a campaign of two runs
 
 aerobat_add_test_dir(core LIBS aerobat::core)
 aerobat_add_test_dir(middleware LIBS aerobat::middleware)

@@ -49,6 +49,30 @@ TEST(Cli, RunRejectsBadArguments) {
   EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--out"}); }), "--out: missing value");
 }
 
+TEST(Cli, InjectTakesEveryFaultBesideOverruns) {
+  const RunArgs r = parseRunArgs({"--inject", "camera_blackout:at=8:for=1", "--inject", "overrun:planning:every=5:ms=150",
+                                  "--inject", "sim_stall:ms=200:at=10"});
+  ASSERT_EQ(r.injections.size(), 1u);
+  ASSERT_EQ(r.faults.size(), 2u);
+  EXPECT_EQ(r.faults[0].kind, core::FaultKind::kCameraBlackout);
+  EXPECT_EQ(r.faults[0].text(), "camera_blackout:at=8:for=1");
+  EXPECT_EQ(r.faults[1].kind, core::FaultKind::kSimStall);
+  EXPECT_EQ(r.faults[1].delay_ns, 200 * core::kNsPerMs);
+}
+
+TEST(Cli, FaultInjectionErrorsNameTheEntry) {
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--inject", "crash:planning"}); }),
+            "--inject 'crash:planning': unknown fault 'crash' (allowed: overrun, camera_blackout, imu_spike, "
+            "imu_bias_step, frame_delay, lidar_dropout, planner_infeasible, sim_stall)");
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--inject", "frame_delay:at=1:for=2"}); }),
+            "--inject 'frame_delay:at=1:for=2': missing ms=M (expected frame_delay:at=T:for=S:ms=M)");
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--inject", "imu_spike:at=1:accel=x:gyro=1"}); }),
+            "--inject 'imu_spike:at=1:accel=x:gyro=1': accel='x' is not a finite number");
+  // An overrun keeps its own grammar and errors.
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--inject", "overrun:planning"}); }),
+            "--inject 'overrun:planning': expected overrun:TASK:every=K:ms=M");
+}
+
 TEST(Cli, InjectionSyntaxErrorsNameTheProblem) {
   EXPECT_EQ(errorOf([] { (void)parseInjection("overrun:planning:5:150"); }),
             "--inject 'overrun:planning:5:150': expected every=K as the third field");

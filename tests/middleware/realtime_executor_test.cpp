@@ -11,6 +11,8 @@
 #include "aerobat/middleware/realtime_executor.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <pthread.h>
 
 #include <chrono>
@@ -89,6 +91,29 @@ TEST(RealtimeExecutor, ReportsExactlyTheInjectedDeadlineMisses) {
   EXPECT_EQ(victim.contractViolations(), 0);
   EXPECT_EQ(monitor.eventsDropped(), 0U);
   EXPECT_EQ(monitor.missRecordsDropped(), 0U);
+}
+
+TEST(RealtimeExecutor, AStallSleepsOnceInTheFirstReleaseAtOrAfterItsTime) {
+  RealtimeExecutor exec(quietOptions());
+  CountingTask victim(TaskConfig::make("victim", 50.0, 20.0, kTestPriority));  // period = deadline = 20 ms
+  DeadlineMonitor monitor(exec);
+  exec.add(victim);
+  exec.add(monitor);
+  exec.injectStall("victim", 390 * kNsPerMs, 70 * kNsPerMs);  // the release at 400 ms: 3.5 periods
+  exec.run(1000 * kNsPerMs);
+
+  const auto events = test::drainEvents(monitor);
+  const auto misses = test::eventsOf(events, EventKind::kDeadlineMiss, "victim");
+  // The stalled cycle (released at 400 ms) is reported; a loaded machine may add a few.
+  const auto stalled =
+      std::find_if(misses.begin(), misses.end(), [](const core::Event& e) { return e.t_ns == 400 * kNsPerMs; });
+  ASSERT_NE(stalled, misses.end());
+  EXPECT_GE(stalled->exec_ns, 70 * kNsPerMs);
+  EXPECT_LE(misses.size(), 1 + kLoadMargin);
+  // It ran past three releases (420, 440, 460 ms), which were skipped: once, not again.
+  EXPECT_GE(exec.findStats("victim")->overruns(), 3U);
+  EXPECT_LE(exec.findStats("victim")->overruns(), 3U + kLoadMargin);
+  EXPECT_EQ(victim.contractViolations(), 0);
 }
 
 TEST(RealtimeExecutor, OverrunsSkipTheReleasesRunOver) {
