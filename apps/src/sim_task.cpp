@@ -40,29 +40,31 @@ SimTask::SimTask(const middleware::TaskConfig& config, Options options, Ports po
   time_limit_ns_ = core::secondsToNs(o_.time_limit_s);
 }
 
+void SimTask::integrate(core::TimeNs t_release_ns) {
+  // The command that was visible over the last interval (zero-order hold).
+  const auto cmd = ports_.command.read();
+  if (cmd.generation > 0) u_ = model::clampInput(o_.airframe, cmd.value.u);
+  const core::TimeNs period_ns = config().period_ns;
+  const core::TimeNs gap_ns = t_release_ns - t_last_ns_;
+  if (gap_ns > period_ns + period_ns / 2) {
+    // Releases were skipped (the sim overran: a sim_stall). No command reached the actuators
+    // in the gap: the surfaces held their deflections (rates 0) and the throttle its
+    // setting, until the last period, which takes the newest command. Sub-steps per period
+    // as ever, so the physics does not coarsen.
+    const core::TimeNs held_ns = gap_ns - period_ns;
+    core::InputVector u_held = u_held_;
+    u_held.head<3>().setZero();
+    const int periods = static_cast<int>(std::min<core::TimeNs>((held_ns + period_ns / 2) / period_ns, 100'000));
+    x_ = model::rk4Step(dynamics_, x_, u_held, core::nsToSeconds(held_ns), o_.substeps * std::max(periods, 1));
+    x_ = model::rk4Step(dynamics_, x_, u_, core::nsToSeconds(period_ns), o_.substeps);
+  } else {
+    x_ = model::rk4Step(dynamics_, x_, u_, core::nsToSeconds(gap_ns), o_.substeps);
+  }
+}
+
 void SimTask::step(core::TimeNs t_release_ns) {
   if (outcome_.load(std::memory_order_relaxed) != Outcome::kRunning) return;
-  if (t_last_ns_ >= 0) {
-    // The command that was visible over the last interval (zero-order hold).
-    const auto cmd = ports_.command.read();
-    if (cmd.generation > 0) u_ = model::clampInput(o_.airframe, cmd.value.u);
-    const core::TimeNs period_ns = config().period_ns;
-    const core::TimeNs gap_ns = t_release_ns - t_last_ns_;
-    if (gap_ns > period_ns + period_ns / 2) {
-      // Releases were skipped (the sim overran: a sim_stall). No command reached the actuators
-      // in the gap: the surfaces held their deflections (rates 0) and the throttle its
-      // setting, until the last period, which takes the newest command. Sub-steps per period
-      // as ever, so the physics does not coarsen.
-      const core::TimeNs held_ns = gap_ns - period_ns;
-      core::InputVector u_held = u_held_;
-      u_held.head<3>().setZero();
-      const int periods = static_cast<int>(std::min<core::TimeNs>((held_ns + period_ns / 2) / period_ns, 100'000));
-      x_ = model::rk4Step(dynamics_, x_, u_held, core::nsToSeconds(held_ns), o_.substeps * std::max(periods, 1));
-      x_ = model::rk4Step(dynamics_, x_, u_, core::nsToSeconds(period_ns), o_.substeps);
-    } else {
-      x_ = model::rk4Step(dynamics_, x_, u_, core::nsToSeconds(gap_ns), o_.substeps);
-    }
-  }
+  if (t_last_ns_ >= 0) integrate(t_release_ns);
   u_held_ = u_;
   t_last_ns_ = t_release_ns;
   ++cycle_;

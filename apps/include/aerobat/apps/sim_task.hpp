@@ -80,6 +80,8 @@ class SimTask final : public middleware::Task {
 
  private:
   void finishFlight(Outcome o, core::TimeNs t_ns, std::string_view detail);
+  /// The dynamics from the last release to `t_release_ns` under the newest command.
+  void integrate(core::TimeNs t_release_ns);
   /// The camera's frame of this step, through the faults (black, or held back for later).
   void sampleCamera(core::TimeNs t_release_ns, const Eigen::Vector3d& p_W, double yaw);
   void reportFault(const core::FaultSpec& f, core::FaultPhase phase, core::TimeNs t_ns);
