@@ -34,6 +34,8 @@ CLI = {
     "run_sets": ["run", "config/missions/default.yaml", "--set", "sensor=stereo", "--set",
                  "planner.horizon=frontier_midpoint", "--set", "goal.position=[47,28.4,1.5]"],
     "run_inject": ["run", "--inject", "overrun:planning:every=5:ms=150", "--print-wiring=mermaid"],
+    "run_faults": ["run", "--inject", "camera_blackout:at=8:for=1", "--inject", "imu_spike:gyro=2:accel=20:at=10",
+                   "--inject", "sim_stall:at=3:ms=200", "--clock", "lockstep"],
     "campaign": ["campaign", "config/missions/hallway.yaml", "--runs", "20", "--vary", "sensor=lidar,stereo",
                  "--vary", "planner.rate_hz=5,20", "--set", "time_limit_s=30", "--jobs", "2", "--seed", "100",
                  "--out", "out/campaign"],
@@ -61,6 +63,9 @@ MISSION_SETS = {
                                       "dds.enabled=false", "sensors.lidar.rate_hz=50"]),
     "hallway_world_set": ("hallway.yaml", ["world=config/worlds/hallway_feature_poor.yaml"]),
     "feature_poor_texture": ("hallway_feature_poor.yaml", ["world_texture.patch_fraction=0.2"]),
+    "default_faults": ("default.yaml", ["faults=camera_blackout:at=8:for=1;frame_delay:at=9:for=1:ms=150"]),
+    "hallway_fault_list": ("hallway.yaml", ["faults=[planner_infeasible:at=4:cycles=5, lidar_dropout:at=2:for=1, "
+                                            "imu_bias_step:at=1:accel=0.3:gyro=0.03]"]),
 }
 
 
