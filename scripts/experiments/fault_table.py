@@ -108,17 +108,23 @@ def main():
             if runs:
                 rows.append((campaign.name, runs[0]["label"], runs))
     print("| campaign | fault | runs | reached | continued | held level flight | collided | timeout "
-          "| estimator reset | outputs complete |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "| estimator reset | lost / gained vs none | outputs complete |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     bad = []
+    # Seeds the same campaign reached without a fault.
+    baseline = {c: {r["seed"] for r in runs if r.get("outcome") == "reached"}
+                for c, label, runs in rows if label == "none"}
     for campaign, setting, runs in rows:
         n = len(runs)
         count = lambda f: sum(1 for r in runs if f(r))  # noqa: E731
         complete = count(lambda r: not r["problems"])
+        base = baseline.get(campaign)
+        reached = {r["seed"] for r in runs if r.get("outcome") == "reached"}
+        vs = "–" if base is None or setting == "none" else f"{len(base - reached)} / {len(reached - base)}"
         print(f"| {campaign} | {setting} | {n} | {count(lambda r: r.get('outcome') == 'reached')} "
               f"| {count(lambda r: r.get('continued'))} | {count(lambda r: r.get('held'))} "
               f"| {count(lambda r: r.get('outcome') == 'collided')} | {count(lambda r: r.get('outcome') == 'timeout')} "
-              f"| {count(lambda r: r.get('reset'))} | {complete}/{n} |")
+              f"| {count(lambda r: r.get('reset'))} | {vs} | {complete}/{n} |")
         for r in runs:
             if r["problems"]:
                 bad.append(f"{campaign}/{setting}/{r['seed']}: {'; '.join(r['problems'])}")

@@ -237,6 +237,46 @@ TEST(FaultFlight, ASimStallIsAnExactVirtualOverrunOfTheSimTask) {
   EXPECT_EQ(ev[1].t_ns, 3100 * kNsPerMs);
 }
 
+TEST(FaultFlight, IMUFaultsAndLateFramesOnTheUkfAreRecordedAndSurvived) {
+  const Mission m = loadMission(hallway(), {"estimator=ukf"}, 1);
+  RunArgs args = lockstep();
+  for (const char* f : {"imu_spike:at=3:accel=20:gyro=2", "imu_bias_step:at=5:accel=0.3:gyro=0.03",
+                        "frame_delay:at=7:for=1:ms=150"}) {
+    args.faults.push_back(core::parseFault(f));
+  }
+  FlightLog log;
+  const RunSummary s = flyMission(m, args, &log);
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
+  EXPECT_EQ(s.divergences, 0U);
+  const auto ev = faultEvents(log);
+  ASSERT_EQ(ev.size(), 6U);
+  auto at = [&](FaultKind k, FaultPhase p) {
+    for (const auto& e : ev) {
+      if (e.kind == k && e.phase == p) return e.t_ns;
+    }
+    return TimeNs{-1};
+  };
+  EXPECT_EQ(at(FaultKind::kImuSpike, FaultPhase::kStart), 3000 * kNsPerMs);
+  EXPECT_EQ(at(FaultKind::kImuSpike, FaultPhase::kEnd), 3010 * kNsPerMs);
+  EXPECT_EQ(at(FaultKind::kImuBiasStep, FaultPhase::kStart), 5000 * kNsPerMs);
+  EXPECT_EQ(at(FaultKind::kImuBiasStep, FaultPhase::kEnd), core::secondsToNs(s.flight_time_s));  // lasts to the end
+  EXPECT_EQ(at(FaultKind::kFrameDelay, FaultPhase::kStart), 7000 * kNsPerMs);
+  EXPECT_EQ(at(FaultKind::kFrameDelay, FaultPhase::kEnd), 8000 * kNsPerMs);
+}
+
+TEST(FaultFlight, AHalfSecondLidarDropoutOnTheLidarMapIsSurvived) {
+  const Mission m =
+      loadMission(hallway(), {"map=observed", "planner.horizon=frontier_midpoint", "faults=lidar_dropout:at=1.5:for=0.5"}, 1);
+  FlightLog log;
+  const RunSummary s = flyMission(m, lockstep(), &log);
+  EXPECT_EQ(s.outcome, core::Outcome::kReached);
+  const auto ev = faultEvents(log);
+  ASSERT_EQ(ev.size(), 2U);
+  EXPECT_EQ(ev[0].kind, FaultKind::kLidarDropout);
+  EXPECT_EQ(ev[0].t_ns, 1500 * kNsPerMs);
+  EXPECT_EQ(ev[1].t_ns, 2000 * kNsPerMs);
+}
+
 TEST(FaultFlight, TheFaultsKeyIsValidatedNamingItsEntry) {
   const std::string h = hallway();
   EXPECT_TRUE(loadMission(h, {}).faults.empty());
