@@ -71,7 +71,7 @@ bool LockstepExecutor::releaseCycle(Slot& s, Pending& p) {
     return false;
   }
   p.measured_ns = MonotonicClock::rawNs() - t0;
-  p.virtual_exec_ns = injectedExtraNs(s, p.cycle);
+  p.virtual_exec_ns = takeInjectedNs(s, p.cycle, t_release);
   if (exec_time_ == ExecTime::kMeasured) p.virtual_exec_ns += ThreadCpuClock::rawNs() - cpu0;
   const core::TimeNs wait_ns = s.task->outputsAtRelease()
                                    ? p.virtual_exec_ns

@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "aerobat/core/fault_spec.hpp"
 #include "aerobat/core/modes.hpp"
 #include "aerobat/core/time.hpp"
 
@@ -37,6 +38,8 @@ struct RunArgs {
   /// --exec-time measured (lockstep only): a task's virtual execution time is its measured
   /// step time (middleware::ExecTime::kMeasured) instead of the injected time alone.
   bool exec_time_measured = false;
+  /// --inject KIND:key=value:... (core/fault_spec.hpp): added to the mission's `faults`.
+  std::vector<core::FaultSpec> faults;
   bool no_dds = false;
   bool quiet = false;
   /// --print-wiring[=text|mermaid]: print the stack's wiring and exit without flying.
@@ -109,6 +112,9 @@ using CommandLine = std::variant<HelpArgs, RunArgs, CampaignArgs, MonitorArgs, R
 [[nodiscard]] TrimArgs parseTrimArgs(const std::vector<std::string>& args);
 [[nodiscard]] SummarizeArgs parseSummarizeArgs(const std::vector<std::string>& args);
 [[nodiscard]] OverrunInjection parseInjection(const std::string& text);
+/// One `--inject` value that is not an overrun: a fault (core::parseFault), its error said as
+/// `--inject 'TEXT': ...`.
+[[nodiscard]] core::FaultSpec parseFaultInjection(const std::string& text);
 
 /// The usage text printed by `aerobat --help`.
 [[nodiscard]] const char* usageText();

@@ -8,7 +8,8 @@
 ///   release + max(deadline, virtual exec)      normal tasks (never earlier than real time)
 ///   release + virtual exec                     tasks whose outputsAtRelease() is true
 /// Virtual execution time (ExecTime):
-/// - kInjected (the default): the injected extra time of that cycle (injectOverrun), else 0,
+/// - kInjected (the default): the injected extra time of that cycle (injectOverrun,
+///   injectStall), else 0,
 ///   so injected misses (virtual exec > deadline) and overruns are exact and a run is
 ///   bit-identical on any machine.
 /// - kMeasured (`--exec-time measured`): the thread CPU time step() took on this machine
