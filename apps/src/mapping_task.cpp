@@ -5,17 +5,9 @@
 
 #include <opencv2/core.hpp>
 
-#include "aerobat/core/pose_extrapolation.hpp"
 #include "aerobat/model/camera_rig.hpp"
 
 namespace aerobat::apps {
-
-namespace {
-/// The estimate moved to a measurement's sample time.
-core::PoseYaw extrapolatePose(const EstimateMsg& estimate, core::TimeNs t_sample_ns) {
-  return core::extrapolatePose(estimate.x, core::nsToSeconds(t_sample_ns - estimate.header.t_sample_ns));
-}
-}  // namespace
 
 MappingTask::MappingTask(const middleware::TaskConfig& config, Options options, Ports ports)
     : middleware::Task(config), o_(std::move(options)), ports_(std::move(ports)) {
@@ -40,11 +32,12 @@ void MappingTask::stepObserved() {
   const auto t0 = std::chrono::steady_clock::now();
   const auto est = ports_.estimate.read();
   const bool have_pose = est.generation > 0 && est.value.valid;
+  if (have_pose) poses_.add(est.value.x, est.value.header.t_sample_ns);
   int inserted = 0;
   core::TimeNs t_newest_ns = 0;
   while (const core::LidarScan* s = ports_.lidar.front()) {
     if (have_pose) {
-      const core::PoseYaw pose = extrapolatePose(est.value, s->header.t_sample_ns);
+      const core::PoseYaw pose = poses_.poseAt(s->header.t_sample_ns);
       (void)mapper_->insertLidarScan(*s, pose.p_BinW, pose.yaw);
       t_newest_ns = std::max(t_newest_ns, s->header.t_sample_ns);
       ++inserted;
@@ -61,7 +54,7 @@ void MappingTask::stepObserved() {
       ++without_pose_;
       continue;
     }
-    const core::PoseYaw pose = extrapolatePose(est.value, frame->header.t_sample_ns);
+    const core::PoseYaw pose = poses_.poseAt(frame->header.t_sample_ns);
     const model::CameraPose cam = model::StereoRig::leftPose(pose.p_BinW, pose.yaw);
     if (stereo_recon_->process(*frame, cam.R_CtoW, cam.p_CinW, cloud_)) {
       (void)mapper_->insertStereoCloud(cloud_);

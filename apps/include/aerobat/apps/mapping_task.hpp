@@ -14,7 +14,9 @@
 /// Pose in use: the sensor pose comes from the estimate mailbox (`estimate_to_mapping`; equal
 /// to the truth under `estimator: truth`) — scans and frames carry no pose. The newest
 /// estimate is extrapolated to each measurement's sample time with constant body velocity
-/// and yaw rate (core::extrapolatePose; the two differ by one or a few sim steps), and the
+/// and yaw rate (core::extrapolatePose; the two differ by one or a few sim steps) — a late
+/// measurement, older than the estimate read before the newest, from the estimate read just
+/// before its sample time instead (pose_history.hpp) — and the
 /// sensor pose follows from it: the LIDAR sits at the c.o.m. with the vehicle's heading, the
 /// gimballed stereo rig's left camera at StereoRig::leftPose.
 ///
@@ -29,6 +31,7 @@
 #include <vector>
 
 #include "aerobat/apps/channels.hpp"
+#include "aerobat/apps/pose_history.hpp"
 #include "aerobat/core/modes.hpp"
 #include "aerobat/mapping/mapping_options.hpp"
 #include "aerobat/mapping/octomap_mapper.hpp"
@@ -75,6 +78,7 @@ class MappingTask final : public middleware::Task {
   std::shared_ptr<mapping::OctomapMapper> mapper_;
   std::unique_ptr<mapping::StereoReconstruction> stereo_recon_;
   mapping::StereoCloud cloud_;
+  PoseHistory poses_;  ///< the estimates read, for the measurements' poses
   MapPtr pending_;
   std::uint64_t seq_ = 0;
   std::uint64_t without_pose_ = 0;
