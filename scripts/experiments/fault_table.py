@@ -6,7 +6,7 @@
 For every run of every campaign under OUTDIR (OUTDIR/*/<setting>/seed_N): its outcome; whether
 it continued (still flying 2 s after the fault ended, or after an imu_bias_step started, or it
 reached the goal); whether control held level flight after the fault started (a no_policy
-event); whether the estimator was reset; and whether its outputs are complete: run.json,
+event; without a fault: anywhere in the flight); whether the estimator was reset (likewise); and whether its outputs are complete: run.json,
 summary.json, timing.csv, events.jsonl, trajectory.csv, plans.csv parse (every CSV row has the
 header's field count and numbers where numbers belong, every events line is JSON), map.bt is
 non-empty and report.svg is well-formed XML, and the fault's start event is in events.jsonl
@@ -83,10 +83,10 @@ def classify(run):
     ends = [e for e in faults if e["phase"] == "end"]
     t_start = min(starts) if starts else None
     r["fault"] = faults[0]["fault"] if faults else "none"
-    if t_start is None:
-        r["continued"] = summary["outcome"] == "reached" or flight_s > 0
-        r["held"] = False
-        r["reset"] = False
+    if t_start is None:  # no fault: the same counts over the whole flight
+        r["continued"] = True
+        r["held"] = any(e["kind"] == "no_policy" for e in events)
+        r["reset"] = any(e["kind"] == "estimator_reset" for e in events)
         return r
     # The fault's own end; a bias step (ended only by the flight's end) counts from its start.
     own_end = [e["t_s"] for e in ends if e["fault"] != "imu_bias_step"]
