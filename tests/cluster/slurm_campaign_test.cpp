@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -55,10 +54,20 @@ test::ProcResult aerobatInSourceDir(const std::string& args) {
   return r;
 }
 
-/// table.json without the figures that measure this machine's wall clock.
+/// table.json without the figures that measure this machine's wall clock: each value of those
+/// keys (up to the next ',', '}' or ']') becomes '_'. (Not std::regex: GCC 12 under ASan warns
+/// maybe-uninitialized inside it, which -Werror made a failed `make asan`.)
 std::string withoutWallClock(const std::string& json) {
-  static const std::regex timed("\"(wall_s|mean_wall_s|speedup_vs_realtime|solve_p50_ms)\":[^,}\\]]+");
-  return std::regex_replace(json, timed, "\"$1\":_");
+  std::string out = json;
+  for (const char* key : {"wall_s", "mean_wall_s", "speedup_vs_realtime", "solve_p50_ms"}) {
+    const std::string quoted = std::string("\"") + key + "\":";
+    for (std::size_t at = out.find(quoted); at != std::string::npos; at = out.find(quoted, at + 1)) {
+      const std::size_t from = at + quoted.size();
+      const std::size_t to = out.find_first_of(",}]", from);
+      out.replace(from, (to == std::string::npos ? out.size() : to) - from, "_");
+    }
+  }
+  return out;
 }
 
 /// The job ids of the arrays a campaign in `out` submitted.
