@@ -9,14 +9,17 @@
 
 namespace aerobat::apps {
 
-AppendFile::AppendFile(std::filesystem::path path) : path_(std::move(path)) {
+int createOutputFile(const std::filesystem::path& path) {
   constexpr int kFlags = O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC;
-  fd_ = ::open(path_.c_str(), kFlags, 0644);
-  if (fd_ < 0 && errno == ELOOP && ::unlink(path_.c_str()) == 0) {
-    fd_ = ::open(path_.c_str(), kFlags, 0644);  // a planted link is removed, never followed
+  int fd = ::open(path.c_str(), kFlags, 0644);
+  if (fd < 0 && errno == ELOOP && ::unlink(path.c_str()) == 0) {
+    fd = ::open(path.c_str(), kFlags, 0644);  // a planted link is removed, never followed
   }
-  if (fd_ < 0) throw std::runtime_error("cannot create " + path_.string() + ": " + std::strerror(errno));
+  if (fd < 0) throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+  return fd;
 }
+
+AppendFile::AppendFile(std::filesystem::path path) : path_(std::move(path)), fd_(createOutputFile(path_)) {}
 
 AppendFile::~AppendFile() {
   if (fd_ >= 0) ::close(fd_);

@@ -22,6 +22,9 @@ void RecordBatch::append(RecordBatch& other) {
   moveAppend(estimates, other.estimates);
   moveAppend(plans, other.plans);
   moveAppend(events, other.events);
+  moveAppend(maps, other.maps);
+  moveAppend(task_stats, other.task_stats);
+  moveAppend(frames, other.frames);
 }
 
 FlightRecorder::FlightRecorder(std::vector<std::unique_ptr<RecordSink>> sinks, std::chrono::milliseconds period)

@@ -330,21 +330,18 @@ std::string covariance(core::TimeNs t_ns, const Eigen::Matrix<double, 9, 1>& cov
 
 std::string lineStrip(core::TimeNs t_ns, std::string_view id, std::span<const Eigen::Vector3d> points, Color c,
                       double thickness_m) {
+  if (points.empty()) return Json{{"deletions", Json::array()}, {"entities", Json::array()}}.dump();
+  Json pts = Json::array();
+  for (const auto& p : points) pts.push_back(vec3(p));
   Json e = entity(t_ns, id);
-  Json lines = Json::array();
-  if (!points.empty()) {
-    Json pts = Json::array();
-    for (const auto& p : points) pts.push_back(vec3(p));
-    lines.push_back({{"type", 0},  // LINE_STRIP
-                     {"pose", identityPose()},
-                     {"thickness", thickness_m},
-                     {"scale_invariant", false},
-                     {"points", std::move(pts)},
-                     {"color", color(c)},
-                     {"colors", Json::array()},
-                     {"indices", Json::array()}});
-  }
-  e["lines"] = std::move(lines);
+  e["lines"] = Json::array({{{"type", 0},  // LINE_STRIP
+                             {"pose", identityPose()},
+                             {"thickness", thickness_m},
+                             {"scale_invariant", false},
+                             {"points", std::move(pts)},
+                             {"color", color(c)},
+                             {"colors", Json::array()},
+                             {"indices", Json::array()}}});
   return sceneUpdate(std::move(e)).dump();
 }
 

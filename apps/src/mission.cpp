@@ -139,6 +139,10 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   }
   m.dds.task_stats_hz = dds.getNumber("task_stats_hz", 2.0, 0.1, 100.0);
   m.dds.map_hz = dds.getNumber("map_hz", 1.0, 0.1, 100.0);
+  const ConfigNode flight_log = root.child("flight_log");
+  m.flight_log.mcap = flight_log.get<bool>("mcap", true);
+  m.flight_log.compression = flight_log.getEnum("compression", "zstd", {"zstd", "lz4", "none"});
+  m.flight_log.map_hz = flight_log.getNumber("map_hz", 2.0, 0.1, 100.0);
   readTasks(root, m);
   readFaults(root, m);
   // Aliases the thesis' vocabulary uses: planner.rate_hz and control.rate_hz set the task rates.

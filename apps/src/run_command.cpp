@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "aerobat/apps/flight_recorder.hpp"
+#include "aerobat/apps/mcap_sink.hpp"
 #include "aerobat/apps/problem_log.hpp"
 #include "aerobat/apps/run_header.hpp"
 #include "aerobat/apps/stack.hpp"
@@ -229,6 +230,24 @@ RunSummary flyMission(const Mission& mission_file, const RunArgs& args, FlightLo
 }
 
 namespace {
+McapSinkOptions mcapSinkOptions(const Mission& mission, const RunHeader& header) {
+  McapSinkOptions o;
+  o.compression = *mcap::parseCompression(mission.flight_log.compression);  // validated on load
+  o.map_hz = mission.flight_log.map_hz;
+  o.goal_W = mission.goal.position_W;
+  o.map_z_m = mission.start.position_W.z();
+  // The left camera sits half the baseline to the left of the body origin (a body-fixed
+  // approximation: the gimbal's roll/pitch is not in the transform).
+  o.camera_left_B = Eigen::Vector3d(0.0, 0.5 * mission.camera.geometry.baseline_m, 0.0);
+  o.run_metadata = {{"mission", header.mission},
+                    {"seed", std::to_string(header.seed)},
+                    {"clock", std::string(core::name(header.clock))},
+                    {"estimator", std::string(core::name(header.estimator))},
+                    {"map", std::string(core::name(header.map))},
+                    {"sensor", std::string(core::name(mission.sensor))}};
+  return o;
+}
+
 /// `--print-wiring`: the stack this mission would fly, built but never run.
 void printWiring(const Mission& mission, const RunArgs& args) {
   auto executor = middleware::makeExecutor(core::name(args.clock));
@@ -270,8 +289,13 @@ int runCommand(const RunArgs& args) {
   if (!args.out_dir.empty() || !args.record_problems.empty()) {
     std::vector<std::unique_ptr<RecordSink>> sinks;
     if (!args.out_dir.empty()) {
-      writeRunHeader(args.out_dir, runHeaderOf(mission, args));
+      const RunHeader header = runHeaderOf(mission, args);
+      writeRunHeader(args.out_dir, header);
       sinks.push_back(std::make_unique<TextFilesSink>(args.out_dir));
+      if (mission.flight_log.mcap) {
+        sinks.push_back(std::make_unique<McapSink>(std::filesystem::path(args.out_dir) / "flight.mcap",
+                                                   mcapSinkOptions(mission, header)));
+      }
     }
     if (!args.record_problems.empty()) {
       try {

@@ -40,7 +40,10 @@ void TelemetryTask::drainAll() {
   }
   drainInto(ports_.monitor_events, log_.events);
   MapPtr map;
-  if (ports_.map.tryRead(map) && map) log_.map = std::move(map);
+  if (ports_.map.tryRead(map) && map) {
+    if (recorder_) new_maps_.push_back(map);
+    log_.map = std::move(map);
+  }
 }
 
 void TelemetryTask::handOver() {
@@ -51,6 +54,10 @@ void TelemetryTask::handOver() {
                           log_.estimates.end());
   batch_.plans.assign(log_.plans.begin() + static_cast<std::ptrdiff_t>(recorded_.plans), log_.plans.end());
   batch_.events.assign(log_.events.begin() + static_cast<std::ptrdiff_t>(recorded_.events), log_.events.end());
+  batch_.maps.swap(new_maps_);
+  new_maps_.clear();
+  batch_.task_stats.swap(new_stats_);
+  new_stats_.clear();
   recorder_->submit(batch_);
   recorded_ = now;
 }
@@ -101,11 +108,19 @@ void TelemetryTask::publish(const Marks& from, core::TimeNs t_run_ns, bool force
   }
 }
 
+void TelemetryTask::recordStats(core::TimeNs t_run_ns, bool force) {
+  if (!recorder_ || (!force && t_run_ns < next_record_stats_ns_)) return;
+  new_stats_.push_back({t_run_ns, executor_.snapshots()});
+  next_record_stats_ns_ += stats_period_ns_;
+  if (next_record_stats_ns_ <= t_run_ns) next_record_stats_ns_ = t_run_ns + stats_period_ns_;
+}
+
 void TelemetryTask::step(core::TimeNs t_release_ns) {
   last_release_ns_ = t_release_ns;
   const Marks before = marks();
   drainAll();
   publish(before, t_release_ns, false);
+  recordStats(t_release_ns, false);
   handOver();
   printProgress();
 }
@@ -114,6 +129,7 @@ void TelemetryTask::finish() {
   const Marks before = marks();
   drainAll();  // everything the other tasks committed before they stopped
   publish(before, last_release_ns_, true);
+  recordStats(last_release_ns_, true);
   handOver();
   log_.dropped_logs = ports_.truth_log.rejectedPushes() + ports_.estimate_log.rejectedPushes() +
                       ports_.command_log.rejectedPushes() + ports_.plan_log.rejectedPushes();

@@ -155,7 +155,7 @@ TEST(FoxgloveMessages, StateAndCovarianceAreNamedNumbersWithNaNAsNull) {
   EXPECT_NEAR(c["sigma_attitude_deg"]["z"].get<double>(), 0.02 * 180.0 / std::numbers::pi, 1e-12);
 }
 
-TEST(FoxgloveMessages, ALineStripHasEveryPointAndAnEmptyOneClearsTheEntity) {
+TEST(FoxgloveMessages, ALineStripHasEveryPointAndAnEmptyOneChangesNothing) {
   const std::vector<Eigen::Vector3d> pts{{0, 0, 1}, {1, 0, 1}, {2, 1, 1.2}};
   const json u = checked(Channel::kTrajectory, lineStrip(0, "trajectory", pts, kPlanColor, 0.05));
   ASSERT_EQ(u["entities"].size(), 1U);
@@ -165,7 +165,8 @@ TEST(FoxgloveMessages, ALineStripHasEveryPointAndAnEmptyOneClearsTheEntity) {
   EXPECT_EQ(e["lines"][0]["points"].size(), 3U);
   EXPECT_DOUBLE_EQ(e["lines"][0]["points"][2]["z"].get<double>(), 1.2);
   const json empty = checked(Channel::kTrajectory, lineStrip(0, "trajectory", {}, kPlanColor, 0.05));
-  EXPECT_TRUE(empty["entities"][0]["lines"].empty());
+  EXPECT_TRUE(empty["entities"].empty());
+  EXPECT_TRUE(empty["deletions"].empty());
 }
 
 TEST(FoxgloveMessages, TheGridMapsCellStatesToOccupancyBytesRowByRow) {

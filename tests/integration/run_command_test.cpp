@@ -48,7 +48,8 @@ std::vector<std::string> shortFlight(const std::filesystem::path& out) {
 }
 
 const char* const kOutputFiles[] = {"summary.json", "trajectory.csv", "timing.csv", "events.jsonl",
-                                    "plans.csv",    "map.bt",         "report.svg", "run.json"};
+                                    "plans.csv",    "map.bt",         "report.svg", "run.json",
+                                    "flight.mcap"};
 
 
 TEST(RunCommand, LockstepFlightWritesEveryOutput) {
@@ -57,7 +58,8 @@ TEST(RunCommand, LockstepFlightWritesEveryOutput) {
   const ProcResult r = runExe("run " + hallway() + " --clock lockstep --quiet --out " + out.string() +
                               " --set time_limit_s=3");
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* f : {"summary.json", "trajectory.csv", "timing.csv", "events.jsonl", "map.bt", "report.svg"}) {
+  for (const char* f : {"summary.json", "trajectory.csv", "timing.csv", "events.jsonl", "map.bt", "report.svg",
+                        "flight.mcap"}) {
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
     EXPECT_GT(std::filesystem::file_size(out / f), 0u) << f;
   }
@@ -277,7 +279,11 @@ TEST(RunCommand, AWriteThatFailsLeavesNoPartialRow) {
     const std::string name = e.path().filename().string();
     EXPECT_NE(std::find(std::begin(kOutputFiles), std::end(kOutputFiles), name), std::end(kOutputFiles))
         << "left behind: " << name;
-    EXPECT_LT(e.file_size(), 64u * 1024u) << name << " stops at the write limit";
+    // flight.mcap may end in a cut chunk: streaming readers stop at the last whole one
+    // (McapNodeReader.AccountsForEveryMessageOfAFlight reads a killed run's file).
+    if (name != "flight.mcap") {
+      EXPECT_LT(e.file_size(), 64u * 1024u) << name << " stops at the write limit";
+    }
   }
 }
 

@@ -10,27 +10,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 writer=$1
 
-for tool in node npm; do
-  if ! command -v "$tool" >/dev/null 2>&1; then
-    echo "SKIP: '$tool' is not installed (Debian: apt-get install nodejs npm);" \
-         "the MCAP files were not checked by an independent reader"
-    exit 77
-  fi
-done
-
-mkdir -p "$2"
-node_dir=$(cd "$2" && pwd)
-# One installer at a time; reinstall when the lock file changed.
-exec 9>"$node_dir/.install.lock"
-flock 9
-if ! cmp -s "$here/package-lock.json" "$node_dir/package-lock.json" ||
-   [ ! -f "$node_dir/node_modules/@mcap/core/package.json" ] ||
-   [ ! -f "$node_dir/node_modules/@mcap/support/package.json" ]; then
-  echo "installing the pinned npm packages into $node_dir"
-  cp "$here/package.json" "$here/package-lock.json" "$node_dir/"
-  (cd "$node_dir" && npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
-fi
-flock -u 9
+# shellcheck source=npm_install.sh
+source "$here/npm_install.sh" "$2"
 cp "$here/read_mcap.mjs" "$node_dir/"
 
 work=$(mktemp -d)

@@ -14,6 +14,11 @@
 
 namespace aerobat::apps {
 
+/// Create or empty `path` for writing (O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC,
+/// mode 0644); a symbolic link planted at the name is removed and the file created in its
+/// place. Returns the descriptor. Throws std::runtime_error naming `path` and the reason.
+[[nodiscard]] int createOutputFile(const std::filesystem::path& path);
+
 class AppendFile {
  public:
   /// Create or empty `path`. Throws std::runtime_error naming `path` and the reason.

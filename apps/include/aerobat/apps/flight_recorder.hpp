@@ -9,7 +9,8 @@
 /// ending on a whole row.
 ///
 /// One writer, several sinks: RecordSinks are the file formats (TextFilesSink: the CSV and
-/// JSONL files; an MCAP sink would be another) and see every batch in submission order.
+/// JSONL files; McapSink: flight.mcap; ProblemLogSink: the planning problems) and see every
+/// batch in submission order.
 ///
 /// Threads: submit() from one producer thread (telemetry); close() and the destructor from
 /// the thread that made the recorder; the sinks run on the recorder's thread only.
@@ -24,8 +25,15 @@
 
 #include "aerobat/apps/channels.hpp"
 #include "aerobat/core/event.hpp"
+#include "aerobat/middleware/task_stats.hpp"
 
 namespace aerobat::apps {
+
+/// Every task's statistics at one run time.
+struct TaskStatsRecord {
+  core::TimeNs t_run_ns = 0;
+  std::vector<middleware::TaskStatsSnapshot> tasks;
+};
 
 /// Records that arrived since the previous batch, each list in arrival order.
 struct RecordBatch {
@@ -33,9 +41,13 @@ struct RecordBatch {
   std::vector<EstimateMsg> estimates;
   std::vector<PlanPtr> plans;
   std::vector<core::Event> events;
+  std::vector<MapPtr> maps;                    ///< each new map snapshot telemetry saw
+  std::vector<TaskStatsRecord> task_stats;     ///< at the telemetry's task-stats rate
+  std::vector<FramePtr> frames;                ///< camera frames handed to the recorder (may be none)
 
   [[nodiscard]] bool empty() const noexcept {
-    return truth.empty() && estimates.empty() && plans.empty() && events.empty();
+    return truth.empty() && estimates.empty() && plans.empty() && events.empty() && maps.empty() &&
+           task_stats.empty() && frames.empty();
   }
   /// Append `other`'s records to this batch's (other is left empty).
   void append(RecordBatch& other);

@@ -95,8 +95,9 @@ inline constexpr Color kInfeasiblePlanColor{0.9, 0.1, 0.1, 1.0};
 inline constexpr Color kSmoothedPathColor{1.0, 0.55, 0.0, 1.0};
 inline constexpr Color kFrontierColor{0.2, 0.4, 1.0, 1.0};
 
-/// foxglove.SceneUpdate replacing entity `id` in world with one line strip through `points`
-/// (no line when `points` is empty: the entity is cleared).
+/// foxglove.SceneUpdate replacing entity `id` in world with one line strip through `points`.
+/// Empty `points` (an infeasible planning cycle: control keeps the previous plan) give an
+/// update that changes nothing, so what is drawn stays.
 [[nodiscard]] std::string lineStrip(core::TimeNs t_ns, std::string_view id, std::span<const Eigen::Vector3d> points,
                                     Color color, double thickness_m);
 

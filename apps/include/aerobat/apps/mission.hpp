@@ -54,6 +54,13 @@ struct DdsOptions {
   double map_hz = 1.0;            ///< aerobat/map and aerobat/frontiers: on change and at least this often
 };
 
+/// flight_log: what `run --out DIR` writes besides the CSV/JSONL files.
+struct FlightLogOptions {
+  bool mcap = true;                      ///< DIR/flight.mcap (mcap_sink.hpp)
+  std::string compression = "zstd";      ///< flight.mcap chunk compression: zstd, lz4, none
+  double map_hz = 2.0;                   ///< map and frontier messages in flight.mcap, at most this often
+};
+
 struct Mission {
   std::string name;
   std::filesystem::path file;
@@ -87,6 +94,7 @@ struct Mission {
   /// docs/estimation.md, planner.estimation_margin_m).
   double estimation_margin_m = 0.0;
   DdsOptions dds;
+  FlightLogOptions flight_log;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name
   /// faults: run-time faults to inject (fault_spec.hpp), in the order given; `--inject` adds more.
   std::vector<core::FaultSpec> faults;

@@ -9,7 +9,8 @@
 /// statistics at dds.task_stats_hz and the map with its frontiers whenever a new snapshot
 /// arrives and at least at dds.map_hz. It is the only task that does I/O or calls DDS. Each
 /// cycle it hands what it drained to the flight recorder (when the run has one), whose own
-/// thread writes it. Everything it collected is read by the run command after run() returns.
+/// thread writes it: the records, every new map snapshot and the task statistics at
+/// dds.task_stats_hz. Everything it collected is read by the run command after run() returns.
 
 #include <chrono>
 #include <cstdio>
@@ -87,6 +88,8 @@ class TelemetryTask final : public middleware::Task {
   /// Publish everything drained since `from`; `force` publishes task stats regardless of rate.
   void publish(const Marks& from, core::TimeNs t_run_ns, bool force);
   void printProgress();
+  /// Queue the task statistics for the recorder at task_stats_hz (`force`: regardless of rate).
+  void recordStats(core::TimeNs t_run_ns, bool force);
 
   Options o_;
   Ports ports_;
@@ -99,6 +102,9 @@ class TelemetryTask final : public middleware::Task {
   FlightRecorder* recorder_;
   Marks recorded_;      ///< what the recorder has had
   RecordBatch batch_;   ///< reused for each hand-over
+  std::vector<MapPtr> new_maps_;             ///< snapshots drained since the last hand-over
+  std::vector<TaskStatsRecord> new_stats_;   ///< statistics taken since the last hand-over
+  core::TimeNs next_record_stats_ns_ = 0;
   MapPtr published_map_;  ///< the snapshot last published (kept alive so the comparison is sound)
 };
 
