@@ -4,6 +4,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# The command line (apps/src/cli.cpp): Debian's CLI11, header-only.
+find_package(CLI11 2 REQUIRED CONFIG)
 find_package(Ceres REQUIRED)
 find_package(octomap REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d video features2d)

@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libceres-dev liboctomap-dev libdynamicedt3d-dev libpcl-dev libopencv-dev
   libompl-dev coinor-libipopt-dev cyclonedds-dev cyclonedds-tools libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libboost-dev libreaderwriterqueue-dev rt-tests nlohmann-json3-dev
+  libboost-dev libreaderwriterqueue-dev rt-tests nlohmann-json3-dev libcli11-dev
   libzstd-dev liblz4-dev zlib1g-dev
   clang-format
   clang libclang-rt-14-dev   # make fuzz: clang and its libFuzzer + sanitizer runtimes (tests/fuzz/)

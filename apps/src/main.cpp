@@ -19,7 +19,7 @@ using namespace aerobat::apps;
 /// Runs the parsed command; returns the exit code.
 struct Dispatch {
   int operator()(const HelpArgs& h) const {
-    std::fputs(usageText(), h.requested ? stdout : stderr);
+    std::fputs(h.text.empty() ? usageText() : h.text.c_str(), h.requested ? stdout : stderr);
     return h.requested ? 0 : 2;
   }
   int operator()(const RunArgs& a) const { return runCommand(a); }

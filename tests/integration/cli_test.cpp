@@ -1,6 +1,9 @@
 #include "aerobat/apps/cli.hpp"
 #include "aerobat/apps/campaign_backend.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cstdio>
 #include <functional>
 #include <variant>
 #include <vector>
@@ -8,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "aerobat/core/config.hpp"
+#include "integration_support.hpp"
 
 namespace aerobat::apps {
 namespace {
@@ -211,6 +215,93 @@ TEST(Cli, CommandLineDispatchesToEachCommandsParser) {
   EXPECT_EQ(errorOf([] { (void)parseArgv({"summarize", "a", "b"}); }),
             "summarize: expected one run folder, DIR (usage: aerobat summarize DIR)");
 }
+
+// `aerobat CMD --help` (-h, `aerobat help CMD`) for every command: its own usage and options.
+TEST(Cli, EveryCommandHasItsOwnHelp) {
+  const std::vector<std::pair<const char*, std::vector<const char*>>> commands = {
+      {"run", {"--clock", "--seed", "--out", "--set", "--inject", "--exec-time", "--record-problems", "--no-dds",
+               "--quiet", "--print-wiring"}},
+      {"campaign", {"--runs", "--vary", "--set", "--jobs", "--exec-time", "--out", "--seed", "--backend",
+                    "--slurm-partition", "--slurm-time", "--slurm-arg", "--resume", "--rerun-missing"}},
+      {"monitor", {"--domain", "--interface", "--duration", "--once", "--json", "--trace"}},
+      {"render", {"--pose", "--out", "--set"}},
+      {"trim", {"--speed"}},
+      {"summarize", {}},
+  };
+  for (const auto& [command, flags] : commands) {
+    for (const char* help : {"--help", "-h"}) {
+      const auto h = std::get<HelpArgs>(parseArgv({command, help}));
+      EXPECT_TRUE(h.requested);
+      EXPECT_NE(h.text.find(std::string("usage: aerobat ") + command), std::string::npos) << command << "\n" << h.text;
+      for (const char* flag : flags) {
+        EXPECT_NE(h.text.find(std::string("  ") + flag), std::string::npos) << command << " " << flag << "\n" << h.text;
+      }
+    }
+    EXPECT_EQ(std::get<HelpArgs>(parseArgv({"help", command})).text, std::get<HelpArgs>(parseArgv({command, "-h"})).text);
+  }
+  // Help wins over what follows it; what precedes it is still checked as it is parsed.
+  EXPECT_TRUE(std::get<HelpArgs>(parseArgv({"run", "--help", "--clock", "fast"})).requested);
+  EXPECT_EQ(errorOf([] { (void)parseArgv({"run", "--clock", "fast", "--help"}); }),
+            "--clock: 'fast' is not allowed (allowed: realtime, lockstep)");
+  // The overview: `aerobat --help`, `-h`, `help`, `help` with anything else.
+  EXPECT_TRUE(std::get<HelpArgs>(parseArgv({"help"})).text.empty());
+  EXPECT_TRUE(std::get<HelpArgs>(parseArgv({"-h"})).text.empty());
+  EXPECT_TRUE(std::get<HelpArgs>(parseArgv({"help", "fly"})).text.empty());
+  // The parse helpers take no --help (parseCommandLine answers it).
+  EXPECT_EQ(errorOf([] { (void)parseRunArgs({"--help"}); }), "run: unknown argument '--help' (see aerobat --help)");
+}
+
+// The parser underneath is CLI11: its own errors come out as our one line, never its blurb.
+TEST(Cli, ParserErrorsAreOneLine) {
+  EXPECT_EQ(errorOf([] { (void)parseArgv({"campaign", "m.yaml", "--runs"}); }), "--runs: missing value");
+  EXPECT_EQ(errorOf([] { (void)parseArgv({"run", "--quiet=yes"}); }),
+            "run: unknown argument '--quiet=yes' (see aerobat --help)");
+  EXPECT_EQ(errorOf([] { (void)parseArgv({"monitor", "extra"}); }), "monitor: unknown argument 'extra' (see aerobat --help)");
+  EXPECT_EQ(errorOf([] { (void)parseArgv({"trim", "-x", "--speed", "6"}); }),
+            "trim: unknown argument '-x' (see aerobat --help)");
+  // A value that looks like a flag is still the value (as before).
+  EXPECT_EQ(errorOf([] { (void)parseArgv({"run", "--seed", "-5"}); }),
+            "--seed: -5 is out of range (allowed: 0 to 2000000000)");
+  EXPECT_EQ(std::get<RunArgs>(parseArgv({"run", "--set", "a=-1"})).sets.front(), "a=-1");
+  // Repeated options: the last value wins, lists keep every value in order.
+  const auto r = std::get<RunArgs>(parseArgv({"run", "--seed", "1", "--seed", "2", "--set", "a=1", "--set", "b=2"}));
+  EXPECT_EQ(r.seed.value(), 2U);
+  EXPECT_EQ(r.sets, (std::vector<std::string>{"a=1", "b=2"}));
+  // --flag=value, as CLI11 takes it.
+  EXPECT_EQ(std::get<RunArgs>(parseArgv({"run", "--out=o", "--seed=4"})).out_dir, "o");
+}
+
+#ifdef AEROBAT_EXE
+/// `aerobat ARGS` through the shell, one of its streams read (the other to /dev/null).
+test::ProcResult runStream(const std::string& args, bool read_stderr) {
+  const std::string cmd = std::string(AEROBAT_EXE) + " " + args + (read_stderr ? " 2>&1 >/dev/null" : " 2>/dev/null");
+  test::ProcResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(CliExe, HelpOnStdoutExitZeroErrorsOneLineOnStderrExitTwo) {
+  for (const char* command : {"run", "campaign", "monitor", "render", "trim", "summarize"}) {
+    const test::ProcResult h = runStream(std::string(command) + " --help", false);
+    EXPECT_EQ(h.code, 0) << command;
+    EXPECT_NE(h.out.find(std::string("usage: aerobat ") + command), std::string::npos) << h.out;
+  }
+  const test::ProcResult o = runStream("--help", false);
+  EXPECT_EQ(o.code, 0);
+  EXPECT_NE(o.out.find("aerobat COMMAND --help"), std::string::npos) << o.out;
+  for (const char* bad : {"run --frobnicate", "campaign m.yaml --runs", "monitor --domain 999", "fly", "trim a.yaml"}) {
+    const test::ProcResult e = runStream(bad, true);
+    EXPECT_EQ(e.code, 2) << bad;
+    EXPECT_EQ(std::count(e.out.begin(), e.out.end(), '\n'), 1) << bad << ": " << e.out;
+    EXPECT_EQ(e.out.rfind("aerobat: ", 0), 0U) << bad << ": " << e.out;
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace aerobat::apps

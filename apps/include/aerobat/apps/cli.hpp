@@ -1,7 +1,8 @@
 #pragma once
 /// \file cli.hpp
-/// Command-line contract of the `aerobat` executable (DESIGN.md §5). Parsing only: every
-/// malformed argument throws core::ConfigError with a one-line message before anything runs.
+/// Command-line contract of the `aerobat` executable (DESIGN.md §5). Parsing only (CLI11
+/// underneath, apps/src/cli.cpp): every malformed argument throws core::ConfigError with a
+/// one-line message before anything runs.
 
 #include <cstdint>
 #include <optional>
@@ -86,10 +87,12 @@ struct TrimArgs {
   double speed_mps = 0.0;
 };
 
-/// `aerobat --help` (or `help`, `-h`, `summarize --help`): usage on stdout, exit 0; `aerobat`
-/// with no arguments: usage on stderr, exit 2.
+/// `aerobat --help` (or `help`, `-h`): the overview on stdout, exit 0; `aerobat CMD --help`
+/// (or `-h`, `aerobat help CMD`): that command's usage and options on stdout, exit 0; `aerobat`
+/// with no arguments: the overview on stderr, exit 2.
 struct HelpArgs {
   bool requested = true;  ///< false: no arguments at all
+  std::string text;       ///< what to print; empty: the overview, usageText()
 };
 
 struct SummarizeArgs {
