@@ -238,6 +238,10 @@ class LocalPool final : public CampaignBackend {
 
 bool campaignInterrupted() { return g_campaign_interrupted.load(); }
 
+void validateCampaignSettings(const CampaignArgs& args, const std::vector<CampaignCell>& cells) {
+  validateCampaign(args, cells);
+}
+
 void makeCampaignRunDir(const std::filesystem::path& out, const std::filesystem::path& dir) { makeRunDir(out, dir); }
 
 std::vector<std::string> campaignRunArguments(const CampaignArgs& args, const CampaignCell& cell, const CampaignJob& job) {
@@ -347,6 +351,12 @@ CampaignRunResult readRunSummary(const std::filesystem::path& summary_json) {
 }
 
 int campaignCommand(const CampaignArgs& given, const std::filesystem::path& exe) {
+  if (given.missions.size() > 1) return campaignOfMissions(given, exe);
+  return campaignOfOneMission(given, exe, nullptr);
+}
+
+int campaignOfOneMission(const CampaignArgs& given, const std::filesystem::path& exe,
+                         std::vector<CampaignCellResult>* results_out) {
   // A resumed campaign is the one recorded when it was submitted (and validated then).
   const bool resuming = !given.resume_dir.empty();
   const CampaignArgs args = resuming ? recordedSlurmCampaign(given) : given;
@@ -419,6 +429,7 @@ int campaignCommand(const CampaignArgs& given, const std::filesystem::path& exe)
               (out / "table.json").string().c_str());
   if (interrupted) std::printf("campaign interrupted: %zu of %zu runs finished\n", finished, jobs.size());
   if (crashed) std::printf("%zu run(s) did not complete (see their run.log)\n", crashed);
+  if (results_out) *results_out = std::move(results);
   // Locally a run is aborted only when the campaign is interrupted; on Slurm it may also be
   // cancelled from outside (scancel): the campaign is not complete either way.
   return interrupted || crashed || aborted ? 1 : 0;

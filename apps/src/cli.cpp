@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -378,15 +379,42 @@ CampaignArgs checkCampaign(CampaignState& s) {
   return r;
 }
 
+/// A campaign's positional argument: a mission file as given, or a folder's missions, sorted:
+/// its `*.mission.yaml` files when it has any (`aerobat worlds generate` writes each world's
+/// YAML beside its mission), else its `*.yaml` files.
+std::vector<std::string> missionFiles(const std::string& arg) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(arg, ec)) return {arg};
+  std::vector<std::string> yaml, missions;
+  for (const auto& e : std::filesystem::directory_iterator(arg, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file() || e.path().extension() != ".yaml") continue;
+    yaml.push_back(e.path().string());
+    if (name.size() > 13 && name.ends_with(".mission.yaml")) missions.push_back(e.path().string());
+  }
+  if (ec) throw ConfigError("campaign: cannot list the folder '" + arg + "' (" + ec.message() + ")");
+  std::vector<std::string>& files = missions.empty() ? yaml : missions;
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw ConfigError("campaign: the folder '" + arg + "' holds no mission (*.yaml) file");
+  return files;
+}
+
 Finish defineCampaign(CLI::App& app) {
   auto s = std::make_shared<CampaignState>();
   addCampaignGridOptions(app, s);
   addCampaignBackendOptions(app, s);
   return [s](const Rest& rest) -> CommandLine {
     eachPositional("campaign", "MISSION.yaml", rest, [&](const std::string& a) {
-      if (!s->args.mission.empty()) throw ConfigError("campaign: only one mission file may be given");
-      s->args.mission = a;
+      for (auto& m : missionFiles(a)) s->args.missions.push_back(std::move(m));
     });
+    for (std::size_t i = 0; i < s->args.missions.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (s->args.missions[i] == s->args.missions[j]) {
+          throw ConfigError("campaign: the mission '" + s->args.missions[i] + "' is given twice");
+        }
+      }
+    }
+    if (!s->args.missions.empty()) s->args.mission = s->args.missions.front();
     return checkCampaign(*s);
   };
 }
@@ -487,7 +515,7 @@ constexpr CommandSpec kCommands[] = {
     {"run", "run [MISSION.yaml] [OPTIONS]",
      "Fly one mission (default config/missions/default.yaml) in real time or in lockstep.", defineRun},
     {"campaign",
-     "campaign MISSION.yaml --runs N --out DIR [OPTIONS]\n       aerobat campaign --resume DIR [OPTIONS]",
+     "campaign MISSION.yaml|FOLDER... --runs N --out DIR [OPTIONS]\n       aerobat campaign --resume DIR [OPTIONS]",
      "Fly every combination of the --vary lists --runs times in lockstep; write table.md and table.json.",
      defineCampaign},
     {"monitor", "monitor [OPTIONS]",
@@ -667,7 +695,7 @@ usage:
               [--set key=value]... [--inject overrun:TASK:every=K:ms=M]... [--inject FAULT]...
               [--no-dds] [--quiet] [--record-problems FILE] [--print-wiring[=text|mermaid]]
               [--exec-time injected|measured]
-  aerobat campaign MISSION.yaml --runs N [--vary key=v1,v2,...]... [--set key=value]...
+  aerobat campaign MISSION.yaml|FOLDER... --runs N [--vary key=v1,v2,...]... [--set key=value]...
               [--jobs J] [--seed N] [--exec-time injected|measured] --out DIR
               [--backend local|slurm] [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-arg ARG]...
   aerobat campaign --resume DIR [--rerun-missing] [--slurm-time HH:MM:SS] ...

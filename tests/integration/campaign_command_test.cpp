@@ -280,5 +280,69 @@ TEST(CampaignCommand, AnInterruptedCampaignCountsItsStoppedRunsAsAbortedNotCrash
   EXPECT_NE(c["run_results"][0]["failure"].as<std::string>().find("exit code 143"), std::string::npos);
 }
 
+TEST(CampaignCommand, SeveralMissionsOrAFolderGiveACampaignEachAndATableWithAMissionPerRow) {
+  // Two missions in a folder (the shipped hallway and s_bend, paths made absolute), plus a
+  // file that is not a mission, which the folder's *.mission.yaml rule leaves out.
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "campaign_missions_in";
+  const auto out = std::filesystem::path(::testing::TempDir()) / "campaign_missions";
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"hallway", "s_bend"}) {
+    std::string text = readFile(sourceDir() / "config" / "missions" / (std::string(name) + ".yaml"));
+    for (const std::string folder : {"worlds/", "airframes/"}) {
+      const std::string rel = "../" + folder, abs = (sourceDir() / "config" / folder).string();
+      for (auto at = text.find(rel); at != std::string::npos; at = text.find(rel)) text.replace(at, rel.size(), abs);
+    }
+    std::ofstream(dir / (std::string(name) + ".mission.yaml")) << text;
+  }
+  std::ofstream(dir / "world_beside.yaml") << "image: x.pgm\n";
+  const ProcResult r = runExe("campaign " + dir.string() + " --runs 1 --jobs 2 --out " + out.string() +
+                              " --set time_limit_s=1 --vary planner.time_horizon_s=1.0,1.5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node j = YAML::LoadFile((out / "table.json").string());
+  ASSERT_EQ(j["missions"].size(), 2U) << r.out;
+  EXPECT_EQ(j["missions"][0]["mission"].as<std::string>(), "hallway");
+  EXPECT_EQ(j["missions"][1]["mission"].as<std::string>(), "s_bend");
+  for (std::size_t m = 0; m < 2; ++m) {
+    const YAML::Node settings = j["missions"][m]["settings"];
+    ASSERT_EQ(settings.size(), 2U);
+    // One second of flight ends on the time limit: a failure with its seed listed.
+    EXPECT_EQ(settings[0]["completed"].as<int>(), 1);
+    EXPECT_EQ(settings[0]["successes"].as<int>(), 0);
+    EXPECT_EQ(settings[0]["outcomes"]["timeout"].as<int>(), 1);
+    EXPECT_EQ(settings[1]["failed_seeds"][0].as<unsigned long>(), 1UL);
+    // Each mission is a campaign of its own, with its own table.
+    const auto folder = out / j["missions"][m]["folder"].as<std::string>();
+    EXPECT_TRUE(std::filesystem::exists(folder / "table.json")) << folder;
+  }
+  const std::string md = readFile(out / "table.md");
+  EXPECT_NE(md.find("| mission | tags | planner.time_horizon_s=1.0 | planner.time_horizon_s=1.5 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| s_bend |  | 0/1 | 0/1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("- hallway (planner.time_horizon_s=1.5) seed 1: timeout"), std::string::npos) << md;
+}
+
+TEST(CampaignCommand, AMissionGivenTwiceOrAnEmptyFolderIsRefused) {
+  const ProcResult twice = runExe("campaign " + hallway() + " " + hallway() + " --runs 1 --out /tmp/never");
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.out.find("is given twice"), std::string::npos) << twice.out;
+  const auto empty = std::filesystem::path(::testing::TempDir()) / "campaign_empty_folder";
+  std::filesystem::create_directories(empty);
+  const ProcResult none = runExe("campaign " + empty.string() + " --runs 1 --out /tmp/never");
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.out.find("holds no mission"), std::string::npos) << none.out;
+}
+
+TEST(CampaignTable, TheWilsonIntervalOfASuccessRate) {
+  const auto [lo, hi] = wilsonInterval(48, 50);
+  EXPECT_NEAR(lo, 0.8654, 1e-3);
+  EXPECT_NEAR(hi, 0.9890, 1e-3);
+  const auto [lo0, hi0] = wilsonInterval(0, 10);
+  EXPECT_DOUBLE_EQ(lo0, 0.0);
+  EXPECT_NEAR(hi0, 0.2775, 1e-3);
+  EXPECT_EQ(wilsonInterval(0, 0), (std::pair<double, double>{0.0, 1.0}));
+}
+
 }  // namespace
 }  // namespace aerobat::apps

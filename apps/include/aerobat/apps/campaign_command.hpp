@@ -87,4 +87,33 @@ struct CampaignCellResult {
 /// aborted, or the campaign was interrupted.
 int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe);
 
+/// Load args.mission once per setting of `cells` (and refuse settings whose folders collide):
+/// core::ConfigError before anything flies; an error in a `--vary` value says `--vary`.
+void validateCampaignSettings(const CampaignArgs& args, const std::vector<CampaignCell>& cells);
+
+/// campaignCommand of one mission (args.mission); also hands back every cell's results when
+/// `results` is not null (after the tables are written).
+int campaignOfOneMission(const CampaignArgs& args, const std::filesystem::path& exe,
+                         std::vector<CampaignCellResult>* results);
+
+/// Several missions (args.missions, more than one): every mission is validated first (with
+/// every setting), then flown as its own campaign into `--out`/<mission folder>/ (same runs,
+/// seeds and settings for each), and `--out`/table.md and table.json gather them: one row per
+/// mission with its `tags:` and, per setting, successes / completed runs with a 95 % Wilson
+/// interval, the failed seeds, and a total row. An interrupted campaign stops after the mission
+/// it was flying. `--resume` takes one mission's folder.
+int campaignOfMissions(const CampaignArgs& args, const std::filesystem::path& exe);
+
+/// One mission's line of a campaign of several.
+struct CampaignMissionResult {
+  std::string name;                   ///< the mission's folder name (from its file name)
+  std::string file;                   ///< as given
+  std::vector<std::string> tags;      ///< the mission's `tags:` (empty when it has none)
+  std::vector<CampaignCellResult> cells;
+};
+/// The 95 % Wilson score interval of k successes in n runs, [lo, hi] in [0, 1] ({0, 1} for n = 0).
+[[nodiscard]] std::pair<double, double> wilsonInterval(long k, long n);
+[[nodiscard]] std::string missionsTableMarkdown(const CampaignArgs& args, const std::vector<CampaignMissionResult>& missions);
+[[nodiscard]] std::string missionsTableJson(const CampaignArgs& args, const std::vector<CampaignMissionResult>& missions);
+
 }  // namespace aerobat::apps

@@ -48,7 +48,10 @@ struct RunArgs {
 };
 
 struct CampaignArgs {
-  std::string mission;
+  std::string mission;  ///< the first (or only) mission file
+  /// Every mission file, in order (a folder given on the command line is expanded to its
+  /// `*.yaml` files, sorted): more than one makes a campaign per mission (campaign_command.hpp).
+  std::vector<std::string> missions;
   long runs = 0;
   std::vector<std::pair<std::string, std::vector<std::string>>> varies;  ///< key -> values
   std::vector<std::string> sets;
