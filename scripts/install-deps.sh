@@ -21,6 +21,12 @@ for p in "${PACKAGES[@]}"; do
     missing+=("$p")
   fi
 done
+# Node.js for the tests' independent clients (@mcap/core, @foxglove/ws-protocol; installed
+# pinned by the test scripts): Debian's nodejs and npm, unless a node with npm is there already
+# (e.g. a NodeSource nodejs, which bundles npm and conflicts with Debian's npm package).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  missing+=(nodejs npm)
+fi
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
 fi
