@@ -33,6 +33,7 @@ add_subdirectory(estimation)
 add_subdirectory(mapping)
 add_subdirectory(planning)
 add_subdirectory(control)
+add_subdirectory(worlds)
 add_subdirectory(apps)
 
 if(AEROBAT_BUILD_TESTS)

@@ -10,7 +10,7 @@ configure_file(src/task_defaults_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/task_de
 aerobat_add_module(app
   SOURCES ${AEROBAT_APP_SRCS} ${CMAKE_CURRENT_BINARY_DIR}/task_defaults_yaml.cpp
   PUBLIC_DEPS aerobat::core aerobat::middleware aerobat::dds aerobat::sim aerobat::estimation aerobat::mapping
-              aerobat::planning aerobat::control aerobat::mcap
+              aerobat::planning aerobat::control aerobat::mcap aerobat::worlds
   PRIVATE_DEPS aerobat_opencv aerobat_octomap nlohmann_json::nlohmann_json CLI11::CLI11)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)

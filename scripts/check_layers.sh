@@ -4,7 +4,8 @@
 #
 #   core  <-  model  <-  sim, estimation, mapping, planning, control  <-  apps
 #   planning may also use mapping and control; no algorithm module links or includes sim
-#   (sim itself aside), middleware, dds or apps.
+#   (sim itself aside), middleware, dds or apps. worlds (the world generator, a tool like sim)
+#   may use core, model and sim, and nothing of the stack.
 #
 # Usage: scripts/check_layers.sh GRAPH_FILE SOURCE_DIR
 #   GRAPH_FILE: lines `node <module>` and `edge <module> <dependency>` (direct links).
@@ -27,8 +28,9 @@ declare -A allowed=(
   [mapping]="core model"
   [control]="core model"
   [planning]="core model mapping control"
+  [worlds]="core model sim"
 )
-checked="core model sim estimation mapping control planning"
+checked="core model sim estimation mapping control planning worlds"
 
 declare -A edges=()
 declare -A nodes=()
@@ -60,7 +62,7 @@ closure() {
 }
 
 echo "module link graph (direct):"
-for m in core model middleware dds sim estimation mapping planning control app; do
+for m in core model middleware dds sim estimation mapping planning control worlds app; do
   [[ -n ${nodes[$m]:-} ]] && echo "  $m ->${edges[$m]:- (nothing)}"
 done
 

@@ -503,6 +503,44 @@ Finish defineSummarize(CLI::App& /*app*/) {
   };
 }
 
+/// `worlds generate --seed S --count N --out DIR [--airframe FILE] [--speed V]`
+/// (worlds_command.hpp).
+Finish defineWorlds(CLI::App& app) {
+  auto r = std::make_shared<WorldsArgs>();
+  auto have_count = std::make_shared<bool>(false);
+  addValue(app, "--seed", "S", "seed of the first world; world i uses S + i (default 1)",
+           [r](const std::string& v) { r->seed = static_cast<unsigned long>(toLong("--seed", v, 0, kMaxSeed)); });
+  addValue(app, "--count", "N", "how many worlds (required)", [r, have_count](const std::string& v) {
+    r->count = toLong("--count", v, 1, kMaxWorlds);
+    *have_count = true;
+  });
+  addValue(app, "--out", "DIR", "where the worlds, missions and index go (required)",
+           [r](const std::string& v) { r->out_dir = outDir("--out", v); });
+  addValue(app, "--airframe", "FILE", "airframe of the missions (default config/airframes/edge540.yaml)",
+           [r](const std::string& v) {
+             if (v.empty()) throw ConfigError("--airframe: empty file name");
+             r->airframe = v;
+           });
+  addValue(app, "--speed", "V", "start.speed of the missions, m/s (default 6); sets the minimum turn radius",
+           [r](const std::string& v) {
+             r->speed_mps = toFiniteDouble("--speed", v);
+             if (!(r->speed_mps >= 1.0 && r->speed_mps <= 30.0)) throw ConfigError("--speed: must be in [1, 30] m/s");
+           });
+  return [r, have_count](const Rest& rest) -> CommandLine {
+    if (rest.empty() || rest.front() != "generate") {
+      if (!rest.empty() && !rest.front().empty() && rest.front()[0] == '-') unknownFlag("worlds", rest.front());
+      throw ConfigError("worlds: expected the action 'generate' (usage: aerobat worlds generate --seed S --count N --out DIR)");
+    }
+    if (rest.size() > 1) unknownFlag("worlds generate", rest[1]);
+    if (!*have_count) throw ConfigError("worlds generate: --count N is required");
+    if (r->out_dir.empty()) throw ConfigError("worlds generate: --out DIR is required");
+    if (static_cast<long>(r->seed) + r->count - 1 > kMaxSeed) {
+      throw ConfigError("worlds generate: --seed + --count - 1 exceeds " + std::to_string(kMaxSeed));
+    }
+    return *r;
+  };
+}
+
 /// One `aerobat` command.
 struct CommandSpec {
   const char* name;
@@ -525,6 +563,8 @@ constexpr CommandSpec kCommands[] = {
     {"trim", "trim AIRFRAME.yaml --speed V", "Print the level-flight trim of an airframe.", defineTrim},
     {"summarize", "summarize DIR", "Rebuild DIR/summary.json from a run that died before writing it.",
      defineSummarize},
+    {"worlds", "worlds generate --seed S --count N --out DIR [OPTIONS]",
+     "Write N procedural worlds (world i from seed S + i), each with a mission that flies it.", defineWorlds},
 };
 
 const CommandSpec* findCommand(std::string_view name) {
@@ -662,6 +702,10 @@ SummarizeArgs parseSummarizeArgs(const std::vector<std::string>& args) {
   return std::get<SummarizeArgs>(parseAlone("summarize", args));
 }
 
+WorldsArgs parseWorldsArgs(const std::vector<std::string>& args) {
+  return std::get<WorldsArgs>(parseAlone("worlds", args));
+}
+
 CommandLine parseCommandLine(int argc, const char* const* argv) {
   const std::vector<std::string> all(argv + 1, argv + std::max(argc, 1));
   if (all.empty()) return HelpArgs{.requested = false, .text = {}};
@@ -703,6 +747,7 @@ usage:
   aerobat render WORLD.yaml --pose x,y,z,yaw --out DIR [--set camera.key=value]...
   aerobat trim AIRFRAME.yaml --speed V
   aerobat summarize DIR
+  aerobat worlds generate --seed S --count N --out DIR [--airframe FILE] [--speed V]
   aerobat COMMAND --help    (or aerobat help COMMAND): the command's options
 
 `run` without a mission flies config/missions/default.yaml in real time.
@@ -711,6 +756,8 @@ the start; summary.json, timing.csv, map.bt, report.svg at the end). A run stopp
 SIGTERM, SIGHUP or SIGQUIT writes its outputs and exits 128 + the signal (130, 143, 129, 131).
 `summarize DIR` rebuilds DIR/summary.json from a run that died before writing it (outcome
 `incomplete` unless its events say how it ended).
+`worlds generate` writes N procedural worlds (PGM + map_server YAML, a mission with `tags:`,
+the route's centre line) and index.md into DIR; world i uses seed S + i alone.
 `run --inject FAULT` injects a run-time fault (T, S in s of flight time, A in m/s², G in rad/s,
 M in ms), as the mission key `faults: [FAULT, ...]` does: camera_blackout:at=T:for=S,
 imu_spike:at=T:accel=A:gyro=G, imu_bias_step:at=T:accel=A:gyro=G, frame_delay:at=T:for=S:ms=M,

@@ -10,6 +10,7 @@
 #include "aerobat/apps/run_command.hpp"
 #include "aerobat/apps/summarize_command.hpp"
 #include "aerobat/apps/tool_commands.hpp"
+#include "aerobat/apps/worlds_command.hpp"
 #include "aerobat/core/config.hpp"
 
 namespace {
@@ -27,6 +28,7 @@ struct Dispatch {
   int operator()(const TrimArgs& a) const { return trimCommand(a); }
   int operator()(const MonitorArgs& a) const { return monitorCommand(a); }
   int operator()(const SummarizeArgs& a) const { return summarizeCommand(a.dir); }
+  int operator()(const WorldsArgs& a) const { return worldsCommand(a); }
   // Runs are child processes of this very executable.
   int operator()(const CampaignArgs& a) const {
     return campaignCommand(a, std::filesystem::read_symlink("/proc/self/exe"));

@@ -89,6 +89,29 @@ void readFaults(const ConfigNode& root, Mission& m) {
   }
 }
 
+/// tags: a list of words (or one word), each [A-Za-z0-9_.-]+.
+void readTags(const ConfigNode& root, Mission& m) {
+  if (!root.has("tags")) return;
+  const YAML::Node node = root.get<YAML::Node>("tags", YAML::Node());
+  std::vector<std::string> entries;
+  if (node.IsScalar()) {
+    entries.push_back(node.Scalar());
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) {
+      if (!item.IsScalar()) root.fail("tags", "every entry must be a word such as room or dead_end");
+      entries.push_back(item.Scalar());
+    }
+  } else if (!node.IsNull()) {
+    root.fail("tags", "expected a list of words, e.g. [room, dead_end]");
+  }
+  for (const auto& t : entries) {
+    const bool ok = !t.empty() && t.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.-") ==
+                                      std::string::npos;
+    if (!ok) root.fail("tags", "'" + t + "' is not a tag (allowed: a non-empty word of letters, digits, _ . -)");
+    m.tags.push_back(t);
+  }
+}
+
 }  // namespace
 
 Mission loadMission(const std::filesystem::path& path, const std::vector<std::string>& sets,
@@ -99,6 +122,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   Mission m;
   m.file = path;
   m.name = root.get<std::string>("name", path.stem().string());
+  readTags(root, m);
   m.seed = static_cast<unsigned long>(root.getInt("seed", 1, 0, 2'000'000'000));
   if (seed_override) m.seed = *seed_override;
   m.world_path = root.getPath("world", "");

@@ -102,8 +102,21 @@ struct SummarizeArgs {
   std::string dir;
 };
 
+/// Most worlds one `worlds generate` writes.
+inline constexpr long kMaxWorlds = 10'000;
+
+/// `aerobat worlds generate` (worlds_command.hpp).
+struct WorldsArgs {
+  unsigned long seed = 1;  ///< world i uses seed + i
+  long count = 1;
+  std::string out_dir;
+  std::string airframe = "config/airframes/edge540.yaml";
+  double speed_mps = 6.0;  ///< start.speed of the missions; sets the minimum turn radius
+};
+
 /// A parsed command line: which command, with its arguments.
-using CommandLine = std::variant<HelpArgs, RunArgs, CampaignArgs, MonitorArgs, RenderArgs, TrimArgs, SummarizeArgs>;
+using CommandLine = std::variant<HelpArgs, RunArgs, CampaignArgs, MonitorArgs, RenderArgs, TrimArgs, SummarizeArgs,
+                                 WorldsArgs>;
 
 /// Parse the whole command line (`argv[0]` is the program; argc >= 1). Parsing only, nothing
 /// runs: an unknown command or a malformed argument throws core::ConfigError with a one-line
@@ -117,6 +130,8 @@ using CommandLine = std::variant<HelpArgs, RunArgs, CampaignArgs, MonitorArgs, R
 [[nodiscard]] RenderArgs parseRenderArgs(const std::vector<std::string>& args);
 [[nodiscard]] TrimArgs parseTrimArgs(const std::vector<std::string>& args);
 [[nodiscard]] SummarizeArgs parseSummarizeArgs(const std::vector<std::string>& args);
+/// The arguments after `worlds` (`generate --seed S --count N --out DIR ...`).
+[[nodiscard]] WorldsArgs parseWorldsArgs(const std::vector<std::string>& args);
 [[nodiscard]] OverrunInjection parseInjection(const std::string& text);
 /// One `--inject` value that is not an overrun: a fault (core::parseFault), its error said as
 /// `--inject 'TEXT': ...`.

@@ -63,6 +63,9 @@ struct FlightLogOptions {
 
 struct Mission {
   std::string name;
+  /// tags: the classes of world the mission flies (generated worlds: `turn`, `room`, ...), for
+  /// tables; the flight ignores them. Each a non-empty word of [A-Za-z0-9_.-].
+  std::vector<std::string> tags;
   std::filesystem::path file;
   unsigned long seed = 1;
   std::filesystem::path world_path;
