@@ -48,10 +48,10 @@ void RouteDraft::turn(double angle_rad, double next_width_m) {
   heading_ += angle_rad;
 }
 
-void RouteDraft::addClass(WorldClass c) {
+void RouteDraft::addClass(WorldClass c, int variant) {
   tags_.emplace_back(worldClassTag(c));
   switch (c) {
-    case WorldClass::kTurn: addTurnClass(); break;
+    case WorldClass::kTurn: addTurnClass(variant); break;
     case WorldClass::kDogleg45: addDogleg(); break;
     case WorldClass::kWideS: addWideS(); break;
     case WorldClass::kRoom: addRoom(); break;
@@ -61,8 +61,13 @@ void RouteDraft::addClass(WorldClass c) {
   }
 }
 
-void RouteDraft::addTurnClass() {
-  const double a = homingSign() * uniform(o_.turn_min_rad, o_.turn_max_rad);
+void RouteDraft::addTurnClass(int variant) {
+  // Three bands of turn angle (30-60°, 60-105°, 105-135° with the default limits), the band
+  // given by `variant` when it is >= 0, else drawn.
+  const double lo = o_.turn_min_rad, hi = o_.turn_max_rad;
+  const double bands[4] = {lo, lo + (hi - lo) * 30.0 / 105.0, lo + (hi - lo) * 75.0 / 105.0, hi};
+  const int band = variant >= 0 ? variant % 3 : std::min(2, static_cast<int>(uniform(0.0, 3.0)));
+  const double a = homingSign() * uniform(bands[band], bands[band + 1]);
   straight(uniform(3.0, 6.0));
   turn(a, drawWidth());
   std::string note = "turn " + degrees(a) + " " + side(a);

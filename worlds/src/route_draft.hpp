@@ -51,7 +51,9 @@ class RouteDraft {
   [[nodiscard]] double tangentLength(double angle_rad) const;
   [[nodiscard]] double radius() const { return o_.min_turn_radius_m * o_.turn_radius_factor; }
 
-  void addClass(WorldClass c);
+  /// Append class `c` to the route; `variant` >= 0 picks the class's variant (the primary
+  /// class: seeds cycle through them), -1 draws it.
+  void addClass(WorldClass c, int variant = -1);
 
   std::vector<Leg> legs_;
   std::vector<double> turns_;
@@ -60,7 +62,7 @@ class RouteDraft {
   std::vector<std::string> notes_;  ///< for the description
 
  private:
-  void addTurnClass();
+  void addTurnClass(int variant);
   void addDogleg();
   void addWideS();
   void addRoom();

@@ -235,7 +235,13 @@ GeneratedWorld generateWorld(std::uint64_t seed, const std::string& name, const 
   core::Rng rng = core::Rng::stream(seed, "worlds");
   for (int attempt = 1; attempt <= o.max_attempts; ++attempt) {
     RouteDraft draft(rng, o);
-    for (const WorldClass c : drawClasses(seed, rng)) draft.addClass(c);
+    const auto primary = static_cast<WorldClass>(seed % kWorldClassCount);
+    bool primary_done = false;
+    for (const WorldClass c : drawClasses(seed, rng)) {
+      const bool is_primary = c == primary && !primary_done;
+      primary_done = primary_done || is_primary;
+      draft.addClass(c, is_primary ? static_cast<int>(seed / kWorldClassCount) : -1);
+    }
     draft.straight(rng.uniform(4.0, 8.0));
     const double end_overrun = rng.uniform(1.5, 4.0);
     Layout layout = buildLayout(draft, end_overrun);
