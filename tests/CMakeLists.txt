@@ -23,7 +23,8 @@ set(AEROBAT_REALTIME_CPU_TESTS
   integration_run_command_test
   integration_campaign_command_test     # campaigns of two runs at a time
   integration_flight_recorder_test      # real-time runs killed and signalled
-  integration_fault_flight_test)        # lockstep flights with faults, a campaign of two runs
+  integration_fault_flight_test         # lockstep flights with faults, a campaign of two runs
+  worlds_generated_flight_test)         # a lockstep flight of a generated world
 
 aerobat_add_test_dir(core LIBS aerobat::core)
 aerobat_add_test_dir(middleware LIBS aerobat::middleware)
@@ -37,6 +38,8 @@ aerobat_add_test_dir(planning LIBS aerobat::planning Ceres::ceres aerobat_ompl)
 # The Ipopt backend replays recorded problems (apps' problem log and mission loader).
 target_link_libraries(planning_ipopt_transcription_test PRIVATE aerobat::app)
 aerobat_add_test_dir(control LIBS aerobat::control aerobat::model Ceres::ceres)
+# The world generator; its tests load the missions it writes (apps' mission loader, run command).
+aerobat_add_test_dir(worlds LIBS aerobat::worlds aerobat::sim aerobat::app)
 # DDS wrapper and loopback exchange (TopicMeter, the monitor's accounting, lives in aerobat::app).
 aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)
 # The layering of DESIGN.md §1 (link graph and includes).
