@@ -1,0 +1,229 @@
+#include "aerobat/apps/failure_triage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "aerobat/core/config.hpp"
+#include "aerobat/sim/world.hpp"
+
+namespace aerobat::apps {
+namespace {
+
+using core::ConfigError;
+namespace fs = std::filesystem;
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream f(p);
+  if (!f) throw ConfigError("triage: cannot read " + p.string());
+  try {
+    return nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError("triage: " + p.string() + " is not JSON (" + e.what() + ")");
+  }
+}
+
+/// A CSV file as its header's column indices and rows of numbers (non-numbers read as NaN).
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  [[nodiscard]] std::optional<std::size_t> column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? std::nullopt : std::optional<std::size_t>(static_cast<std::size_t>(it - header.begin()));
+  }
+};
+
+std::vector<std::string> splitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  return cells;
+}
+
+Csv readCsv(const fs::path& p, bool required) {
+  Csv csv;
+  std::ifstream f(p);
+  if (!f) {
+    if (required) throw ConfigError("triage: cannot read " + p.string());
+    return csv;
+  }
+  std::string line;
+  if (!std::getline(f, line)) return csv;
+  csv.header = splitCells(line);
+  while (std::getline(f, line)) {
+    std::vector<double> row;
+    for (const auto& c : splitCells(line)) {
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      row.push_back(end != c.c_str() && *end == '\0' ? v : std::numeric_limits<double>::quiet_NaN());
+    }
+    csv.rows.push_back(std::move(row));
+  }
+  return csv;
+}
+
+double cell(const Csv& csv, std::size_t row, const std::string& name) {
+  const auto c = csv.column(name);
+  if (!c || *c >= csv.rows[row].size()) return std::numeric_limits<double>::quiet_NaN();
+  return csv.rows[row][*c];
+}
+
+/// Times of estimator resets in events.jsonl.
+std::vector<double> resetTimes(const fs::path& events) {
+  std::vector<double> out;
+  std::ifstream f(events);
+  for (std::string line; std::getline(f, line);) {
+    if (line.find("\"estimator_reset\"") == std::string::npos) continue;
+    try {
+      const auto j = nlohmann::json::parse(line);
+      if (j.value("kind", "") == "estimator_reset") out.push_back(j.value("t_s", 0.0));
+    } catch (const nlohmann::json::exception&) {
+      // a torn last line of a killed run: skip it
+    }
+  }
+  return out;
+}
+
+/// Infeasible planning cycles at the end of plans.csv (the run of them the flight ended in).
+int trailingInfeasible(const Csv& plans) {
+  int n = 0;
+  for (auto k = plans.rows.size(); k-- > 0;) {
+    const double feasible = cell(plans, k, "feasible");
+    if (feasible != 0.0) break;
+    ++n;
+  }
+  return n;
+}
+
+bool widerThanCorridor(const sim::World& w, const Eigen::Vector2d& p, const TriageOptions& o) {
+  const double step = w.resolution();
+  for (double dy = -o.room_probe_m; dy <= o.room_probe_m; dy += step) {
+    for (double dx = -o.room_probe_m; dx <= o.room_probe_m; dx += step) {
+      if (dx * dx + dy * dy > o.room_probe_m * o.room_probe_m) continue;
+      if (w.signedDistance(p.x() + dx, p.y() + dy) > o.room_half_width_m) return true;
+    }
+  }
+  return false;
+}
+
+bool nearCorner(const sim::World& w, const Eigen::Vector2d& p, const TriageOptions& o) {
+  std::vector<Eigen::Vector2d> normals;
+  for (int k = 0; k < 72; ++k) {
+    const auto hit = w.raycast2D(p, k * (2.0 * M_PI / 72.0), o.corner_radius_m);
+    if (hit.hit) normals.push_back(hit.normal_W);
+  }
+  const double sin30 = 0.5;
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    for (std::size_t j = i + 1; j < normals.size(); ++j) {
+      const double cross = normals[i].x() * normals[j].y() - normals[i].y() * normals[j].x();
+      if (std::abs(cross) > sin30) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+const char* failureClassName(FailureClass c) noexcept {
+  switch (c) {
+    case FailureClass::kNone: return "none";
+    case FailureClass::kEstimatorDivergence: return "estimator_divergence";
+    case FailureClass::kNoFeasiblePlan: return "no_feasible_plan";
+    case FailureClass::kCollisionPastGoal: return "collision_past_goal";
+    case FailureClass::kCollisionRoom: return "collision_room";
+    case FailureClass::kCollisionCorner: return "collision_corner";
+    case FailureClass::kCollisionElsewhere: return "collision_elsewhere";
+    case FailureClass::kTimeout: return "timeout";
+    case FailureClass::kAborted: return "aborted";
+    case FailureClass::kIncomplete: return "incomplete";
+  }
+  return "?";
+}
+
+Triage triageRun(const fs::path& run_dir, const sim::World* world, const TriageOptions& o) {
+  const nlohmann::json summary = readJson(run_dir / "summary.json");
+  Triage t;
+  t.outcome = summary.value("outcome", "");
+  t.t_s = summary.value("flight_time_s", 0.0);
+  if (summary.value("success", false)) return t;
+  if (t.outcome == "aborted" || t.outcome == "incomplete") {
+    t.failure = t.outcome == "aborted" ? FailureClass::kAborted : FailureClass::kIncomplete;
+    t.detail = "outcome " + t.outcome;
+    return t;
+  }
+  const Csv traj = readCsv(run_dir / "trajectory.csv", true);
+  if (traj.rows.empty()) throw ConfigError("triage: " + (run_dir / "trajectory.csv").string() + " has no rows");
+  const std::size_t last = traj.rows.size() - 1;
+  t.where_W = Eigen::Vector2d(cell(traj, last, "true_x"), cell(traj, last, "true_y"));
+  std::ostringstream why;
+
+  const std::string estimator = summary.contains("estimation") ? summary["estimation"].value("estimator", "") : "";
+  if (estimator != "truth") {
+    const double err = cell(traj, last, "est_pos_err_m");
+    const auto resets = resetTimes(run_dir / "events.jsonl");
+    const bool late_reset = std::any_of(resets.begin(), resets.end(), [&](double r) { return r >= t.t_s - o.divergence_window_s; });
+    if (err > o.divergence_error_m || late_reset) {
+      t.failure = FailureClass::kEstimatorDivergence;
+      why << "position error " << err << " m at the end" << (late_reset ? ", estimator reset in the last seconds" : "");
+      t.detail = why.str();
+      return t;
+    }
+  }
+  const int infeasible = trailingInfeasible(readCsv(run_dir / "plans.csv", false));
+  if (infeasible >= o.infeasible_cycles) {
+    t.failure = FailureClass::kNoFeasiblePlan;
+    why << "the last " << infeasible << " planning cycles had no feasible plan (" << t.outcome << ")";
+    t.detail = why.str();
+    return t;
+  }
+  if (t.outcome == "timeout") {
+    t.failure = FailureClass::kTimeout;
+    t.detail = "time limit";
+    return t;
+  }
+  if (t.outcome != "collided") {
+    t.failure = FailureClass::kIncomplete;
+    t.detail = "outcome '" + t.outcome + "'";
+    return t;
+  }
+  // Collisions: where, against the goal and the walls around.
+  const nlohmann::json run = readJson(run_dir / "run.json");
+  Eigen::Vector2d goal = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (run.contains("goal") && run["goal"].size() >= 2) goal = Eigen::Vector2d(run["goal"][0].get<double>(), run["goal"][1].get<double>());
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < traj.rows.size(); ++k) {
+    closest = std::min(closest, (Eigen::Vector2d(cell(traj, k, "true_x"), cell(traj, k, "true_y")) - goal).norm());
+  }
+  if (closest <= o.past_goal_m) {
+    t.failure = FailureClass::kCollisionPastGoal;
+    why << "collided after passing " << closest << " m from the goal";
+    t.detail = why.str();
+    return t;
+  }
+  std::optional<sim::World> loaded;
+  if (!world) {
+    loaded.emplace(sim::World::loadFile(run.value("world", "")));
+    world = &*loaded;
+  }
+  why << "collided at (" << t.where_W.x() << ", " << t.where_W.y() << ")";
+  if (widerThanCorridor(*world, t.where_W, o)) {
+    t.failure = FailureClass::kCollisionRoom;
+    why << " in open space wider than a corridor";
+  } else if (nearCorner(*world, t.where_W, o)) {
+    t.failure = FailureClass::kCollisionCorner;
+    why << " near a corner or junction";
+  } else {
+    t.failure = FailureClass::kCollisionElsewhere;
+    why << " between parallel walls";
+  }
+  t.detail = why.str();
+  return t;
+}
+
+}  // namespace aerobat::apps
