@@ -17,3 +17,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
   add_executable(aerobat src/main.cpp)
   target_link_libraries(aerobat PRIVATE aerobat_flags aerobat::app)
 endif()
+
+# aerobat-triage RUN_DIR...: the failure class of each run (failure_triage.hpp).
+add_executable(aerobat-triage tools/triage_main.cpp)
+target_link_libraries(aerobat-triage PRIVATE aerobat_flags aerobat::app)

@@ -176,15 +176,11 @@ Triage triageRun(const fs::path& run_dir, const sim::World* world, const TriageO
     }
   }
   const int infeasible = trailingInfeasible(readCsv(run_dir / "plans.csv", false));
-  if (infeasible >= o.infeasible_cycles) {
-    t.failure = FailureClass::kNoFeasiblePlan;
-    why << "the last " << infeasible << " planning cycles had no feasible plan (" << t.outcome << ")";
-    t.detail = why.str();
-    return t;
-  }
   if (t.outcome == "timeout") {
-    t.failure = FailureClass::kTimeout;
-    t.detail = "time limit";
+    const bool stuck = infeasible >= o.infeasible_cycles;
+    t.failure = stuck ? FailureClass::kNoFeasiblePlan : FailureClass::kTimeout;
+    why << "time limit" << (stuck ? ", the last " + std::to_string(infeasible) + " planning cycles without a feasible plan" : "");
+    t.detail = why.str();
     return t;
   }
   if (t.outcome != "collided") {
@@ -222,6 +218,7 @@ Triage triageRun(const fs::path& run_dir, const sim::World* world, const TriageO
     t.failure = FailureClass::kCollisionElsewhere;
     why << " between parallel walls";
   }
+  if (infeasible > 0) why << ", after " << infeasible << " planning cycles without a feasible plan";
   t.detail = why.str();
   return t;
 }

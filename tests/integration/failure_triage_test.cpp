@@ -93,6 +93,13 @@ TEST(FailureTriage, NamesEveryClassFromTheOutputs) {
   k10.infeasible_cycles = 10;
   EXPECT_EQ(triage("stuck_k10", timeout, k10), FailureClass::kTimeout);
 
+  RunFolder crash_unplanned;
+  crash_unplanned.xy_err = along(8.0, 2.35);
+  crash_unplanned.feasible = {1, 0, 0, 0, 0, 0, 0};  // a collision is named by its place
+  EXPECT_EQ(triage("crash_unplanned", crash_unplanned), FailureClass::kCollisionElsewhere);
+  EXPECT_NE(triageRun(write("crash_unplanned", crash_unplanned), &world).detail.find("after 6 planning cycles"),
+            std::string::npos);
+
   RunFolder straight;
   straight.xy_err = along(8.0, 2.35);  // ends against the corridor's south wall
   EXPECT_EQ(triage("straight", straight), FailureClass::kCollisionElsewhere);

@@ -7,15 +7,18 @@
 ///
 ///   estimator_divergence  the estimate was off by more than divergence_error_m at the end, or
 ///                         the estimator was reset within divergence_window_s of it
-///   no_feasible_plan      the last `infeasible_cycles` planning cycles (K) before the end
-///                         produced no feasible plan
 ///   collision_past_goal   collided after coming within past_goal_m of the goal
 ///   collision_room        collided where the free space is wider than a corridor: a point
 ///                         within room_probe_m has more than room_half_width_m to every wall
 ///   collision_corner      collided near walls that face two directions (corners, junctions,
 ///                         wall ends): hit normals within corner_radius_m differ by > 30°
 ///   collision_elsewhere   collided between parallel walls
-///   timeout               the time limit passed
+///   no_feasible_plan      the time limit passed and the last `infeasible_cycles` planning
+///                         cycles (K) produced no feasible plan (stuck without a plan)
+///   timeout               the time limit passed otherwise
+/// A collision is named by where it happened even when the planner had stopped finding plans
+/// before it (a crash that has become unavoidable makes every plan infeasible): its detail
+/// says how many cycles.
 /// plus `none` (success), `aborted` and `incomplete` as the outcome says.
 
 #include <filesystem>
