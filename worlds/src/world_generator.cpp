@@ -79,12 +79,15 @@ Layout buildLayout(const RouteDraft& d, double end_overrun_m) {
   last.b_W = l.vertices.back();
   l.path.push_back(last);
 
-  // Corridor segments (square ends reach past each vertex by half their width), joined to the
-  // legs up to two away (doglegs and S bends bring those close).
+  // Corridor segments, joined to the legs up to two away (doglegs and S bends bring those
+  // close). At a turn of θ each reaches (w/2) tan(θ/2) past the vertex: their union is the
+  // mitred corner, with no nub of rock or pocket of space; past 90° the reach stays w/2 and the
+  // outer corner is cut off square (a mitre would be a long spike).
+  auto reach = [&](int turn, double w) { return 0.5 * w * std::min(1.0, std::tan(0.5 * std::abs(d.turns_[static_cast<std::size_t>(turn)]))); };
   for (int k = 0; k < n_legs; ++k) {
     const double w = d.legs_[k].width_m;
-    const double back = k == 0 ? kStartBack_m : w / 2;
-    const double ahead = k + 1 == n_legs ? end_overrun_m : w / 2;
+    const double back = k == 0 ? kStartBack_m : reach(k - 1, w);
+    const double ahead = k + 1 == n_legs ? end_overrun_m : reach(k, w);
     std::vector<int> joins;
     for (int j = std::max(0, k - 2); j <= std::min(n_legs - 1, k + 2); ++j) {
       if (j != k) joins.push_back(j);
