@@ -124,7 +124,7 @@ TEST(WorldGenerator, EveryClassAppearsOverThirtySeeds) {
     seen.insert(m.tags.begin(), m.tags.end());
   }
   for (const char* tag : {"turn", "dogleg_45", "wide_s", "room", "pillar_in_line", "room_exit_off_goal", "dead_end",
-                          "t_junction", "loop", "narrow", "turn_30_60", "turn_60_105", "turn_105_135"}) {
+                          "t_junction", "loop", "loop_at_start", "narrow", "turn_30_60", "turn_60_105", "turn_105_135"}) {
     EXPECT_TRUE(seen.count(tag)) << tag;
   }
 }

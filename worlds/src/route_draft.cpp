@@ -57,7 +57,7 @@ void RouteDraft::addClass(WorldClass c, int variant) {
     case WorldClass::kRoom: addRoom(); break;
     case WorldClass::kDeadEnd: addDeadEnd(); break;
     case WorldClass::kTJunction: addTJunction(); break;
-    case WorldClass::kLoop: addLoop(); break;
+    case WorldClass::kLoop: addLoop(variant); break;
   }
 }
 
@@ -167,10 +167,38 @@ void RouteDraft::addTJunction() {
   straight(uniform(3.0, 6.0));
 }
 
-void RouteDraft::addLoop() {
+void RouteDraft::addLoop(int variant) {
+  const double s = sign();
+  const bool first = turns_.empty() && attachments_.empty();
+  if ((variant >= 0 ? variant % 2 == 1 : chance(0.5))) {
+    // The route's straight is one side of a ring, a bump round a block the other. As the first
+    // class the ring closes behind the start: the way back also leads on (the circuit's trap).
+    Attachment bump;
+    bump.kind = AttachKind::kBump;
+    bump.index = static_cast<int>(legs_.size()) - 1;
+    bump.angle_rad = s;
+    bump.width_m = drawWidth();
+    const double w = legs_.back().width_m;
+    bump.offset_m = uniform(0.0, 3.0) + w / 2 + bump.width_m / 2 + o_.wall_min_m + 0.3;
+    bump.length_m = uniform(8.0, 14.0);
+    const double before = turns_.empty() ? 0.0 : tangentLength(turns_.back());
+    if (first) {
+      bump.along_m = -uniform(1.0, 3.0) - bump.width_m / 2;
+      start_back_m = -bump.along_m + bump.width_m / 2;
+      tags_.emplace_back("loop_at_start");
+    } else {
+      bump.along_m = before + legs_.back().straight_m + bump.width_m / 2 + 0.5;
+    }
+    const double end = bump.along_m + bump.length_m + bump.width_m / 2 + 0.5 - before;
+    straight(std::max(0.0, end - legs_.back().straight_m));
+    attachments_.push_back(bump);
+    notes_.push_back(std::string(first ? "ring round the start" : "loop") + ", the other way round a block on the " +
+                     side(s));
+    straight(uniform(3.0, 6.0));
+    return;
+  }
   // Round a block: out to the side, along, and back onto the line; the line itself (the chord)
   // is carved too, so both ways join.
-  const double s = sign();
   const double t = tangentLength(90.0 * kDeg);
   const double w = legs_.back().width_m;
   straight(uniform(2.0, 4.0));

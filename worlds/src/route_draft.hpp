@@ -17,14 +17,18 @@ struct Leg {
   double width_m = 3.0;
 };
 
-enum class AttachKind { kBranch, kOverrun, kTArm, kRoom, kChord };
+enum class AttachKind { kBranch, kOverrun, kTArm, kRoom, kChord, kBump };
 
 struct Attachment {
   AttachKind kind = AttachKind::kBranch;
   int index = 0;          ///< branch: leg; overrun, T arm, room: turn; chord: first of its four turns
   double angle_rad = 0;   ///< branch: from the leg's heading, left > 0
   double length_m = 0;    ///< branch, overrun, T arm: beyond the corridor's wall
-  double width_m = 0;     ///< branch
+  double width_m = 0;     ///< branch, bump
+  // Bump (a loop whose other way is the route's own straight): arms at along_m and
+  // along_m + length_m on the leg (from its first vertex; < 0 behind the start), offset_m out
+  // to the side angle_rad's sign names.
+  double along_m = 0, offset_m = 0;
   // Room, in the frame of its turn's vertex (x: incoming heading, y: towards the exit side).
   double back_m = 0, ahead_m = 0, exit_side_m = 0, other_side_m = 0;
   std::vector<Eigen::Vector3d> pillars;  ///< room frame [x, y, half size]; the first one in the line of flight
@@ -68,11 +72,14 @@ class RouteDraft {
   void addRoom();
   void addDeadEnd();
   void addTJunction();
-  void addLoop();
+  void addLoop(int variant);
 
   core::Rng& rng_;
   const GeneratorOptions& o_;
   double heading_ = 0.0;
+
+ public:
+  double start_back_m = 0.0;  ///< corridor behind the start beyond the default (a ring round the start)
 };
 
 }  // namespace aerobat::worlds::detail

@@ -86,7 +86,7 @@ Layout buildLayout(const RouteDraft& d, double end_overrun_m) {
   auto reach = [&](int turn, double w) { return 0.5 * w * std::min(1.0, std::tan(0.5 * std::abs(d.turns_[static_cast<std::size_t>(turn)]))); };
   for (int k = 0; k < n_legs; ++k) {
     const double w = d.legs_[k].width_m;
-    const double back = k == 0 ? kStartBack_m : reach(k - 1, w);
+    const double back = k == 0 ? std::max(kStartBack_m, d.start_back_m) : reach(k - 1, w);
     const double ahead = k + 1 == n_legs ? end_overrun_m : reach(k, w);
     std::vector<int> joins;
     for (int j = std::max(0, k - 2); j <= std::min(n_legs - 1, k + 2); ++j) {
@@ -125,6 +125,20 @@ Layout buildLayout(const RouteDraft& d, double end_overrun_m) {
         const int t = at.index;
         addShape(l, OrientedRect::between(l.vertices[t + 1], l.vertices[t + 4], d.legs_[t].width_m, 0, 0),
                  {t, t + 1, t + 3, t + 4});
+        break;
+      }
+      case AttachKind::kBump: {
+        const int k = at.index;
+        const Eigen::Vector2d dk = dir(l.headings[k]);
+        const Eigen::Vector2d n = (at.angle_rad > 0 ? 1.0 : -1.0) * leftOf(dk);
+        const Eigen::Vector2d p1 = l.vertices[k] + at.along_m * dk;
+        const Eigen::Vector2d p2 = p1 + at.length_m * dk;
+        const double wb = at.width_m;
+        const int arm1 = static_cast<int>(l.shapes.size());
+        addShape(l, OrientedRect::between(p1, p1 + at.offset_m * n, wb, 0, wb / 2), {k, arm1 + 1});
+        addShape(l, OrientedRect::between(p1 + at.offset_m * n, p2 + at.offset_m * n, wb, wb / 2, wb / 2),
+                 {arm1, arm1 + 2});
+        addShape(l, OrientedRect::between(p2, p2 + at.offset_m * n, wb, 0, wb / 2), {k, arm1 + 1});
         break;
       }
       case AttachKind::kRoom: {
