@@ -35,12 +35,10 @@ void addShape(Layout& l, const OrientedRect& r, std::vector<int> joins, bool fil
   l.shapes.push_back({r, fill, std::move(joins)});
 }
 
-Layout buildLayout(const RouteDraft& d, double end_overrun_m) {
-  Layout l;
+/// Vertices (start, one per turn, goal), headings and the centre line of the draft.
+void buildRoute(const RouteDraft& d, const std::vector<double>& tan_len, Layout& l) {
   const int n_legs = static_cast<int>(d.legs_.size());
   const double r = d.radius();
-  std::vector<double> tan_len(d.turns_.size());
-  for (std::size_t k = 0; k < d.turns_.size(); ++k) tan_len[k] = d.tangentLength(d.turns_[k]);
   double h = 0.0;
   Eigen::Vector2d v = Eigen::Vector2d::Zero();
   l.vertices.push_back(v);
@@ -79,6 +77,11 @@ Layout buildLayout(const RouteDraft& d, double end_overrun_m) {
   last.b_W = l.vertices.back();
   l.path.push_back(last);
 
+}
+
+/// The legs' rectangles (shape k is leg k).
+void addLegShapes(const RouteDraft& d, double end_overrun_m, Layout& l) {
+  const int n_legs = static_cast<int>(d.legs_.size());
   // Corridor segments, joined to the legs up to two away (doglegs and S bends bring those
   // close). At a turn of θ each reaches (w/2) tan(θ/2) past the vertex: their union is the
   // mitred corner, with no nub of rock or pocket of space; past 90° the reach stays w/2 and the
@@ -95,6 +98,10 @@ Layout buildLayout(const RouteDraft& d, double end_overrun_m) {
     addShape(l, OrientedRect::between(l.vertices[k], l.vertices[k + 1], w, back, ahead), joins);
   }
   l.end_overrun_m = end_overrun_m;
+}
+
+/// Branches, overruns, T arms, chords, bumps, rooms and pillars.
+void addAttachmentShapes(const RouteDraft& d, const std::vector<double>& tan_len, Layout& l) {
   for (const auto& at : d.attachments_) {
     switch (at.kind) {
       case AttachKind::kBranch: {
@@ -164,6 +171,15 @@ Layout buildLayout(const RouteDraft& d, double end_overrun_m) {
       }
     }
   }
+}
+
+Layout buildLayout(const RouteDraft& d, double end_overrun_m) {
+  Layout l;
+  std::vector<double> tan_len(d.turns_.size());
+  for (std::size_t k = 0; k < d.turns_.size(); ++k) tan_len[k] = d.tangentLength(d.turns_[k]);
+  buildRoute(d, tan_len, l);
+  addLegShapes(d, end_overrun_m, l);
+  addAttachmentShapes(d, tan_len, l);
   return l;
 }
 
@@ -233,6 +249,23 @@ void addAngleTags(const std::vector<double>& turns, std::vector<std::string>& ta
   }
 }
 
+/// pillar_in_line when a room's first pillar survived clearPillars, room_exit_off_goal when
+/// the goal lies more than 45° from a room's exit.
+void addRoomTags(const RouteDraft& draft, const Layout& layout, std::vector<std::string>& tags) {
+  bool pillar_kept = false;
+  for (const auto& at : draft.attachments_) {
+    if (at.kind != AttachKind::kRoom) continue;
+    const auto& vt = layout.vertices[static_cast<std::size_t>(at.index) + 1];
+    const Eigen::Vector2d ex = dir(layout.headings[static_cast<std::size_t>(at.index)]);
+    const Eigen::Vector2d in_line = vt + at.pillars.front().x() * ex;
+    for (const auto& s : layout.shapes) pillar_kept = pillar_kept || (s.fill && (s.rect.center_W - in_line).norm() < 1e-9);
+    const Eigen::Vector2d exit_dir = dir(layout.headings[static_cast<std::size_t>(at.index) + 1]);
+    const Eigen::Vector2d to_goal = (layout.vertices.back() - vt).normalized();
+    if (exit_dir.dot(to_goal) < std::cos(45.0 * kDeg)) tags.emplace_back("room_exit_off_goal");
+  }
+  if (!pillar_kept) std::erase(tags, std::string("pillar_in_line"));
+}
+
 }  // namespace
 
 const char* worldClassTag(WorldClass c) noexcept {
@@ -273,19 +306,7 @@ GeneratedWorld generateWorld(std::uint64_t seed, const std::string& name, const 
     w.attempts = attempt;
     w.tags = draft.tags_;
     addAngleTags(draft.turns_, w.tags);
-    bool pillar_kept = false;
-    for (const auto& at : draft.attachments_) {
-      if (at.kind != AttachKind::kRoom) continue;
-      const auto& vt = layout.vertices[static_cast<std::size_t>(at.index) + 1];
-      const Eigen::Vector2d ex = dir(layout.headings[static_cast<std::size_t>(at.index)]);
-      const Eigen::Vector2d in_line = vt + at.pillars.front().x() * ex;
-      for (const auto& s : layout.shapes) pillar_kept = pillar_kept || (s.fill && (s.rect.center_W - in_line).norm() < 1e-9);
-      // The exit is "off the goal's direction" when the goal lies more than 45° from it.
-      const Eigen::Vector2d exit_dir = dir(layout.headings[static_cast<std::size_t>(at.index) + 1]);
-      const Eigen::Vector2d to_goal = (layout.vertices.back() - vt).normalized();
-      if (exit_dir.dot(to_goal) < std::cos(45.0 * kDeg)) w.tags.emplace_back("room_exit_off_goal");
-    }
-    if (!pillar_kept) std::erase(w.tags, std::string("pillar_in_line"));
+    addRoomTags(draft, layout, w.tags);
     for (const auto& leg : draft.legs_) {
       if (leg.width_m <= 3.0) w.tags.emplace_back("narrow");
     }
