@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "aerobat/core/config.hpp"
 #include "aerobat/sim/world.hpp"
@@ -101,12 +102,43 @@ int trailingInfeasible(const Csv& plans) {
   return n;
 }
 
+/// Is there open space wider than a corridor near `p`? On a window of the grid around it,
+/// small free-standing obstacles (pillars: occupied components under pillar_max_m2 that do not
+/// touch the window's edge) count as free, then the distance transform must exceed
+/// room_half_width_m somewhere within room_probe_m of p.
 bool widerThanCorridor(const sim::World& w, const Eigen::Vector2d& p, const TriageOptions& o) {
-  const double step = w.resolution();
-  for (double dy = -o.room_probe_m; dy <= o.room_probe_m; dy += step) {
-    for (double dx = -o.room_probe_m; dx <= o.room_probe_m; dx += step) {
-      if (dx * dx + dy * dy > o.room_probe_m * o.room_probe_m) continue;
-      if (w.signedDistance(p.x() + dx, p.y() + dy) > o.room_half_width_m) return true;
+  const double res = w.resolution();
+  const int half = static_cast<int>(std::ceil((o.room_probe_m + o.room_half_width_m + 1.0) / res));
+  const int cx = w.cellX(p.x()), cy = w.cellY(p.y());
+  const int n = 2 * half + 1;
+  cv::Mat occupied(n, n, CV_8UC1);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) occupied.at<std::uint8_t>(j, i) = w.cellOccupied(cx - half + i, cy - half + j) ? 255 : 0;
+  }
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(occupied, labels, stats, centroids, 8, CV_32S);
+  const double pillar_cells = o.pillar_max_m2 / (res * res);
+  std::vector<bool> pillar(static_cast<std::size_t>(count), false);
+  for (int c = 1; c < count; ++c) {
+    const int x = stats.at<int>(c, cv::CC_STAT_LEFT), y = stats.at<int>(c, cv::CC_STAT_TOP);
+    const int bw = stats.at<int>(c, cv::CC_STAT_WIDTH), bh = stats.at<int>(c, cv::CC_STAT_HEIGHT);
+    const bool inside = x > 0 && y > 0 && x + bw < n && y + bh < n;
+    pillar[static_cast<std::size_t>(c)] = inside && stats.at<int>(c, cv::CC_STAT_AREA) < pillar_cells;
+  }
+  cv::Mat free_mask(n, n, CV_8UC1);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int c = labels.at<int>(j, i);
+      free_mask.at<std::uint8_t>(j, i) = (c == 0 || pillar[static_cast<std::size_t>(c)]) ? 255 : 0;
+    }
+  }
+  cv::Mat dist;
+  cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  const int probe = static_cast<int>(std::floor(o.room_probe_m / res));
+  for (int dj = -probe; dj <= probe; ++dj) {
+    for (int di = -probe; di <= probe; ++di) {
+      if (di * di + dj * dj > probe * probe) continue;
+      if (dist.at<float>(half + dj, half + di) * res > o.room_half_width_m) return true;
     }
   }
   return false;

@@ -16,7 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 
 /// 40 m x 25 m at 0.1 m: a straight 3 m corridor (x 1-15, y 2-5), an L of 3 m corridors
-/// (x 20-35 at y 2-5, then x 32-35 up to y 15) and a 12 m square room (x 5-17, y 10-22).
+/// (x 20-35 at y 2-5, then x 32-35 up to y 15) and a 12 m square room (x 5-17, y 10-22) with
+/// a pillar near its north-east corner.
 sim::World testWorld() {
   const int w = 400, h = 250;
   std::vector<std::uint8_t> occ(static_cast<std::size_t>(w * h), 1);
@@ -29,6 +30,9 @@ sim::World testWorld() {
   carve(20, 2, 35, 5);
   carve(32, 2, 35, 15);
   carve(5, 10, 17, 22);
+  for (int j = 195; j < 203; ++j) {  // a 0.8 m pillar 1.8 m from the room's north-east corner
+    for (int i = 150; i < 158; ++i) occ[static_cast<std::size_t>(j * w + i)] = 1;
+  }
   return sim::World::fromOccupancy(w, h, 0.1, Eigen::Vector2d::Zero(), occ, 3.0);
 }
 
@@ -111,6 +115,8 @@ TEST(FailureTriage, NamesEveryClassFromTheOutputs) {
   RunFolder room;
   room.xy_err = {{11, 16, 0}, {11, 12, 0}, {11, 10.35, 0}};  // into the room's south wall, mid-side
   EXPECT_EQ(triage("room", room), FailureClass::kCollisionRoom);
+  room.xy_err = {{11, 16, 0}, {16.6, 21.6, 0}};  // into the room's north-east corner, past the pillar
+  EXPECT_EQ(triage("room_corner", room), FailureClass::kCollisionRoom);
 
   RunFolder past = straight;
   past.xy_err = along(14.65);  // on past the goal into the end wall

@@ -10,6 +10,7 @@
 ///   collision_past_goal   collided after coming within past_goal_m of the goal
 ///   collision_room        collided where the free space is wider than a corridor: a point
 ///                         within room_probe_m has more than room_half_width_m to every wall
+///                         (pillars, free-standing obstacles under pillar_max_m2, not counted)
 ///   collision_corner      collided near walls that face two directions (corners, junctions,
 ///                         wall ends): hit normals within corner_radius_m differ by > 30°
 ///   collision_elsewhere   collided between parallel walls
@@ -54,7 +55,8 @@ struct TriageOptions {
   double divergence_window_s = 2.0;
   double past_goal_m = 2.0;
   double room_half_width_m = 2.6;     ///< wider than the 5 m corridors the benchmark draws
-  double room_probe_m = 3.0;         ///< reaches past a corridor's middle from a point by its wall
+  double pillar_max_m2 = 4.0;
+  double room_probe_m = 4.0;         ///< reaches a room's middle from its corner (2.8 m off both walls)
   double corner_radius_m = 3.0;
 };
 
