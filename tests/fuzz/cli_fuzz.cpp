@@ -30,6 +30,7 @@ struct NamesFiles {
   bool operator()(const RenderArgs& a) const { return !a.world.empty(); }
   bool operator()(const TrimArgs& a) const { return !a.airframe.empty(); }
   bool operator()(const SummarizeArgs& a) const { return !a.dir.empty(); }
+  bool operator()(const WorldsArgs& a) const { return !a.out_dir.empty() && a.count >= 1; }
 };
 
 }  // namespace

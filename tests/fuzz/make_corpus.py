@@ -52,6 +52,8 @@ CLI = {
                "camera.width=320"],
     "trim": ["trim", "config/airframes/edge540.yaml", "--speed", "6.5"],
     "summarize": ["summarize", "out/hallway"],
+    "worlds": ["worlds", "generate", "--seed", "1000", "--count", "30", "--out", "out/worlds", "--airframe",
+               "config/airframes/edge540.yaml", "--speed", "6"],
     "help": ["--help"],
     "summarize_help": ["summarize", "--help"],
 }
