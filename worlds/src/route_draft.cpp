@@ -184,7 +184,7 @@ void RouteDraft::addLoop(int variant) {
     const double before = turns_.empty() ? 0.0 : tangentLength(turns_.back());
     if (first) {
       bump.along_m = -uniform(1.0, 3.0) - bump.width_m / 2;
-      start_back_m = -bump.along_m + bump.width_m / 2;
+      start_back_m_ = -bump.along_m + bump.width_m / 2;
       tags_.emplace_back("loop_at_start");
     } else {
       bump.along_m = before + legs_.back().straight_m + bump.width_m / 2 + 0.5;

@@ -64,6 +64,7 @@ class RouteDraft {
   std::vector<Attachment> attachments_;
   std::vector<std::string> tags_;
   std::vector<std::string> notes_;  ///< for the description
+  double start_back_m_ = 0.0;        ///< corridor behind the start beyond the default (a ring round the start)
 
  private:
   void addTurnClass(int variant);
@@ -77,9 +78,6 @@ class RouteDraft {
   core::Rng& rng_;
   const GeneratorOptions& o_;
   double heading_ = 0.0;
-
- public:
-  double start_back_m = 0.0;  ///< corridor behind the start beyond the default (a ring round the start)
 };
 
 }  // namespace aerobat::worlds::detail

@@ -89,7 +89,7 @@ void addLegShapes(const RouteDraft& d, double end_overrun_m, Layout& l) {
   auto reach = [&](int turn, double w) { return 0.5 * w * std::min(1.0, std::tan(0.5 * std::abs(d.turns_[static_cast<std::size_t>(turn)]))); };
   for (int k = 0; k < n_legs; ++k) {
     const double w = d.legs_[k].width_m;
-    const double back = k == 0 ? std::max(kStartBack_m, d.start_back_m) : reach(k - 1, w);
+    const double back = k == 0 ? std::max(kStartBack_m, d.start_back_m_) : reach(k - 1, w);
     const double ahead = k + 1 == n_legs ? end_overrun_m : reach(k, w);
     std::vector<int> joins;
     for (int j = std::max(0, k - 2); j <= std::min(n_legs - 1, k + 2); ++j) {

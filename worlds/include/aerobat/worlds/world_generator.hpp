@@ -11,6 +11,7 @@
 /// Deterministic: world `seed` draws only from core::Rng::stream(seed, "worlds"), with the
 /// project's own distributions, so one seed gives the same world on every machine and library.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
