@@ -23,6 +23,7 @@
 #include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/campaign_backend.hpp"
 #include "aerobat/apps/campaign_slurm.hpp"
+#include "aerobat/apps/failure_triage.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/run_outputs.hpp"
 #include "aerobat/core/config.hpp"
@@ -238,6 +239,22 @@ class LocalPool final : public CampaignBackend {
 
 bool campaignInterrupted() { return g_campaign_interrupted.load(); }
 
+void triageInto(CampaignRunResult& r, const std::filesystem::path& run_dir) {
+  if (!r.completed) {
+    r.failure_class = "crashed";
+    r.failure_detail = r.failure;
+    return;
+  }
+  try {
+    const Triage t = triageRun(run_dir);
+    r.failure_class = failureClassName(t.failure);
+    r.failure_detail = t.detail;
+  } catch (const std::exception& e) {
+    r.failure_class = "unknown";
+    r.failure_detail = e.what();
+  }
+}
+
 void validateCampaignSettings(const CampaignArgs& args, const std::vector<CampaignCell>& cells) {
   validateCampaign(args, cells);
 }
@@ -400,6 +417,7 @@ int campaignOfOneMission(const CampaignArgs& given, const std::filesystem::path&
     if (r.aborted) ++aborted;
     CampaignCellResult& cell = results[job.cell];
     cell.runs[job.run] = r;
+    if (!r.aborted && !(r.completed && r.success)) triageInto(cell.runs[job.run], job.dir);
     ++finished;
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     const double eta = finished ? elapsed / static_cast<double>(finished) * static_cast<double>(jobs.size() - finished) : 0.0;

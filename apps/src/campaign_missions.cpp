@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/campaign_backend.hpp"
 #include "aerobat/apps/campaign_command.hpp"
+#include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/run_outputs.hpp"
 #include "aerobat/core/config.hpp"
 
@@ -36,21 +36,6 @@ std::string missionFolder(const std::string& file) {
     if (!ok) ch = '_';
   }
   return name;
-}
-
-/// The mission file's `tags:` list (the loader validates it; here only read).
-std::vector<std::string> tagsOf(const std::string& file) {
-  std::vector<std::string> tags;
-  try {
-    const YAML::Node t = YAML::LoadFile(file)["tags"];
-    if (t && t.IsSequence()) {
-      for (const auto& v : t) {
-        if (v.IsScalar()) tags.push_back(v.Scalar());
-      }
-    }
-  } catch (const YAML::Exception&) {  // NOLINT(bugprone-empty-catch): loadMission reported it already
-  }
-  return tags;
 }
 
 std::string joined(const std::vector<std::string>& v, const char* sep) {
@@ -130,6 +115,18 @@ std::string missionsTableMarkdown(const CampaignArgs& args, const std::vector<Ca
       os << "\n";
     }
   }
+  std::map<std::string, long> classes;
+  for (const auto& m : missions) {
+    for (const auto& c : m.cells) {
+      for (const auto& r : c.runs) {
+        if (!r.failure_class.empty()) ++classes[r.failure_class];
+      }
+    }
+  }
+  if (!classes.empty()) {
+    os << "\n## Failures by class\n\n| class | runs |\n|---|---|\n";
+    for (const auto& [name, n] : classes) os << "| " << name << " | " << n << " |\n";
+  }
   os << "\n## Failed runs\n\n";
   bool any = false;
   for (const auto& m : missions) {
@@ -138,7 +135,9 @@ std::string missionsTableMarkdown(const CampaignArgs& args, const std::vector<Ca
         if (r.aborted || (r.completed && r.success)) continue;
         any = true;
         os << "- " << m.name << " (" << campaignCellLabel(c.cell) << ") seed " << r.seed << ": "
-           << (r.completed ? r.outcome : "did not complete (" + r.failure + ")") << "\n";
+           << (r.completed ? r.outcome : "did not complete (" + r.failure + ")");
+        if (!r.failure_class.empty()) os << " — **" << r.failure_class << "**: " << r.failure_detail;
+        os << "\n";
       }
     }
   }
@@ -157,10 +156,13 @@ std::string missionsTableJson(const CampaignArgs& args, const std::vector<Campai
       for (const auto& [k, v] : c.cell) cell[k] = v;
       const long k = c.successes(), n = c.completed() - c.aborted();
       const auto [lo, hi] = wilsonInterval(k, n);
-      Json failed = Json::array(), outcomes = Json::object();
+      Json failed = Json::array(), outcomes = Json::object(), failures = Json::array();
       for (const auto& r : c.runs) {
         if (r.completed) outcomes[r.outcome] = outcomes.value(r.outcome, 0) + 1;
-        if (!r.aborted && !(r.completed && r.success)) failed.push_back(r.seed);
+        if (!r.aborted && !(r.completed && r.success)) {
+          failed.push_back(r.seed);
+          failures.push_back({{"seed", r.seed}, {"class", r.failure_class}, {"detail", r.failure_detail}});
+        }
       }
       settings.push_back({{"setting", cell},
                           {"label", campaignCellLabel(c.cell)},
@@ -169,7 +171,8 @@ std::string missionsTableJson(const CampaignArgs& args, const std::vector<Campai
                           {"aborted", c.aborted()},
                           {"success_ci95", {lo, hi}},
                           {"outcomes", outcomes},
-                          {"failed_seeds", failed}});
+                          {"failed_seeds", failed},
+                          {"failures", failures}});
     }
     j["missions"].push_back(
         {{"mission", m.name}, {"file", m.file}, {"tags", m.tags}, {"folder", m.name}, {"settings", settings}});
@@ -197,7 +200,7 @@ int campaignOfMissions(const CampaignArgs& args, const std::filesystem::path& ex
       throw core::ConfigError("campaign: missions '" + it->second + "' and '" + file + "' would share the folder '" +
                               m.name + "'");
     }
-    m.tags = tagsOf(file);
+    m.tags = loadMission(file, args.sets, args.seed).tags;
     missions.push_back(std::move(m));
   }
   const std::filesystem::path out = args.out_dir;

@@ -294,7 +294,7 @@ TEST(CampaignCommand, SeveralMissionsOrAFolderGiveACampaignEachAndATableWithAMis
       const std::string rel = "../" + folder, abs = (sourceDir() / "config" / folder).string();
       for (auto at = text.find(rel); at != std::string::npos; at = text.find(rel)) text.replace(at, rel.size(), abs);
     }
-    std::ofstream(dir / (std::string(name) + ".mission.yaml")) << text;
+    std::ofstream(dir / (std::string(name) + ".mission.yaml")) << text << "tags: [" << name << ", shipped]\n";
   }
   std::ofstream(dir / "world_beside.yaml") << "image: x.pgm\n";
   const ProcResult r = runExe("campaign " + dir.string() + " --runs 1 --jobs 2 --out " + out.string() +
@@ -319,8 +319,11 @@ TEST(CampaignCommand, SeveralMissionsOrAFolderGiveACampaignEachAndATableWithAMis
   const std::string md = readFile(out / "table.md");
   EXPECT_NE(md.find("| mission | tags | planner.time_horizon_s=1.0 | planner.time_horizon_s=1.5 |"), std::string::npos)
       << md;
-  EXPECT_NE(md.find("| s_bend |  | 0/1 | 0/1 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("- hallway (planner.time_horizon_s=1.5) seed 1: timeout"), std::string::npos) << md;
+  EXPECT_NE(md.find("| s_bend | s_bend, shipped | 0/1 | 0/1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| shipped | 0/2 [0.00, 65.76] % | 0/2"), std::string::npos) << md;  // by tag
+  EXPECT_NE(md.find("- hallway (planner.time_horizon_s=1.5) seed 1: timeout — **timeout**"), std::string::npos) << md;
+  EXPECT_NE(md.find("| timeout | 4 |"), std::string::npos) << md;  // failures by class
+  EXPECT_EQ(j["missions"][0]["settings"][0]["failures"][0]["class"].as<std::string>(), "timeout");
 }
 
 TEST(CampaignCommand, AMissionGivenTwiceOrAnEmptyFolderIsRefused) {

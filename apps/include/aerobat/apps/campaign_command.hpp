@@ -58,6 +58,10 @@ struct CampaignRunResult {
   double solve_p50_ms = 0.0;
   long long planning_misses = 0, control_misses = 0;
   double wall_s = 0.0;  ///< wall-clock duration of the child process
+  /// A failed run's class (failure_triage.hpp: collision_room, no_feasible_plan, ...; `crashed`
+  /// when it left no readable outputs) and its evidence; empty for successes and aborted runs.
+  std::string failure_class;
+  std::string failure_detail;
 };
 
 /// Read a run's summary.json. Throws std::runtime_error naming the file when it is missing or
@@ -86,6 +90,11 @@ struct CampaignCellResult {
 /// Returns 0 when every run completed whatever its outcome, 1 when a run crashed or was
 /// aborted, or the campaign was interrupted.
 int campaignCommand(const CampaignArgs& args, const std::filesystem::path& exe);
+
+/// Name a failed run's class from its outputs in `run_dir` (failure_triage.hpp) into
+/// r.failure_class / failure_detail; `crashed` for a run without outputs, `unknown` (with the
+/// reason) when its outputs cannot be read.
+void triageInto(CampaignRunResult& r, const std::filesystem::path& run_dir);
 
 /// Load args.mission once per setting of `cells` (and refuse settings whose folders collide):
 /// core::ConfigError before anything flies; an error in a `--vary` value says `--vary`.
