@@ -187,7 +187,11 @@ def dictionaries():
         keys.update(ENUM_NAME.findall(text))
     write_dict(os.path.join(HERE, "mission.dict"), [k + ":" for k in keys] + list(keys) + ["#--set", "=", "."])
     cli = open(os.path.join(ROOT, "apps", "src", "cli.cpp"), encoding="utf-8").read()
-    flags = re.findall(r'"(--?[a-z][a-z-=]*)"', cli) + re.findall(r'command == "([a-z]+)"', cli)
+    # Commands: the rows of cli.cpp's command table ({"run", "run [MISSION.yaml] ...", ...}) and
+    # the words compared against an argument (command == "help", rest.front() != "generate").
+    flags = (re.findall(r'"(--?[a-z][a-z-=]*)"', cli) + re.findall(r'^\s*\{"([a-z]+)",', cli, re.M)
+             + re.findall(r'[!=]= "([a-z]+)"', cli))
+    flags += [f + "=" + v for f, v in (("--print-wiring", ""), ("--print-wiring", "text"), ("--print-wiring", "mermaid"))]
     write_dict(os.path.join(HERE, "cli.dict"), flags + ["overrun:", "every=", "ms=", "realtime", "lockstep"])
 
 
