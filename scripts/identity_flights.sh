@@ -2,16 +2,19 @@
 # The fixed set of lockstep flights that proves a refactor changed no behaviour.
 #
 #   scripts/identity_flights.sh run BINARY OUTDIR [JOBS]   fly the set with BINARY into OUTDIR
-#   scripts/identity_flights.sh compare DIR_A DIR_B        byte-compare two sets' outputs
+#   scripts/identity_flights.sh compare DIR_A DIR_B        compare two sets' outputs
 #
 # The set covers every estimator (truth, imu, ukf), sensor (lidar, stereo), map mode (known,
 # observed), horizon rule (time, frontier_midpoint, frontier_prediction), map prediction, an
 # injected overrun, and every shipped world. `compare` checks trajectory.csv and map.bt of each
-# flight byte for byte, events.jsonl without its measured `exec_ms` values and plans.csv
-# without its wall-time columns (both are the machine's timing, not the flight's behaviour);
-# it lists every flight that differs and exits non-zero if any does. The CSV files are compared
-# on the columns of DIR_A's header, by name, so a set flown before columns were added still
-# compares with one flown after (outputs are extended, never renamed).
+# flight byte for byte and plans.csv without its wall-time columns (the machine's timing, not
+# the flight's behaviour); events.jsonl, run.json and summary.json are compared as parsed JSON
+# (scripts/json_compare.py: every key of DIR_A's file in DIR_B's with an equal value, numbers
+# as the doubles they denote however they were printed), without the measured values
+# (events' `exec_ms`; summary.json's execution, solve and update times). It lists every flight
+# that differs and exits non-zero if any does. The CSV files are compared on the columns of
+# DIR_A's header, by name, so a set flown before columns were added still compares with one
+# flown after (outputs are extended, never renamed).
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -82,9 +85,15 @@ plans_without_times() {
   project_columns "$1" "$2" drop_ms
 }
 
-# events.jsonl with the measured execution time of deadline events blanked.
-events_without_times() {
-  sed -E 's/"exec_ms":[-+0-9.eE]+/"exec_ms":_/g' "$1"
+# The measured values of summary.json (wall times, not the flight's behaviour).
+SUMMARY_MEASURED=(solve_p50_ms solve_p99_ms cycle_p99_ms update_p50_ms update_p99_ms
+                  exec_p50_us exec_p99_us exec_max_us jitter_p99_us jitter_max_us)
+
+# JSON file $2 of both sets ($1: DIR_A, $3: DIR_B) equal as parsed values; $4...: json_compare options.
+json_equal() {
+  local a="$1/$2" b="$3/$2"
+  shift 3
+  python3 scripts/json_compare.py "$@" "$a" "$b"
 }
 
 case "${1:-}" in
@@ -114,8 +123,18 @@ case "${1:-}" in
         echo "DIFFERS: $name/trajectory.csv"
         differ=1
       fi
-      if ! cmp -s <(events_without_times "$a/$name/events.jsonl") <(events_without_times "$b/$name/events.jsonl"); then
-        echo "DIFFERS: $name/events.jsonl (without exec_ms)"
+      if ! json_equal "$a" "$name/events.jsonl" "$b" --lines --skip exec_ms; then
+        echo "DIFFERS: $name/events.jsonl (as JSON, without exec_ms)"
+        differ=1
+      fi
+      if ! json_equal "$a" "$name/run.json" "$b"; then
+        echo "DIFFERS: $name/run.json (as JSON)"
+        differ=1
+      fi
+      skips=()
+      for k in "${SUMMARY_MEASURED[@]}"; do skips+=(--skip "$k"); done
+      if ! json_equal "$a" "$name/summary.json" "$b" "${skips[@]}"; then
+        echo "DIFFERS: $name/summary.json (as JSON, without measured times)"
         differ=1
       fi
       if [ -e "$a/$name/plans.csv" ] || [ -e "$b/$name/plans.csv" ]; then
@@ -127,7 +146,7 @@ case "${1:-}" in
       fi
     done
     if [ "$differ" -eq 0 ]; then
-      echo "identity: all ${#FLIGHTS[@]} flights byte-identical ($a vs $b)"
+      echo "identity: all ${#FLIGHTS[@]} flights identical ($a vs $b)"
     fi
     exit "$differ"
     ;;

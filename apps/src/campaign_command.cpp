@@ -18,11 +18,10 @@
 #include <memory>
 #include <stdexcept>
 
-#include <yaml-cpp/yaml.h>
-
 #include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/campaign_backend.hpp"
 #include "aerobat/apps/campaign_slurm.hpp"
+#include "aerobat/apps/json_text.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/run_outputs.hpp"
 #include "aerobat/core/config.hpp"
@@ -105,15 +104,27 @@ std::string lastLogLine(const std::filesystem::path& log_path) {
   return last;
 }
 
-const YAML::Node requireField(const YAML::Node& n, const char* key, const std::filesystem::path& file) {
-  const YAML::Node v = n[key];
-  if (!v) throw std::runtime_error(file.string() + ": missing field '" + key + "'");
-  return v;
+const Json& requireField(const Json& n, const char* key, const std::filesystem::path& file) {
+  if (!n.is_object() || !n.contains(key)) throw std::runtime_error(file.string() + ": missing field '" + key + "'");
+  return n.at(key);
 }
 
-double numberOr(const YAML::Node& n, double fallback) {
-  if (!n || n.IsNull()) return fallback;
-  return n.as<double>();
+/// The number at `key` of object `n` (null, as non-finite numbers are written, or missing: fallback).
+double numberOr(const Json& n, const char* key, double fallback) {
+  if (!n.is_object()) return fallback;
+  const auto it = n.find(key);
+  if (it == n.end() || it->is_null()) return fallback;
+  return it->get<double>();
+}
+
+/// The count at `key` of object `n` (missing: 0); an integer, never negative.
+long long countOr0(const Json& n, const char* key) {
+  if (!n.is_object() || !n.contains(key)) return 0;
+  const Json& v = n.at(key);
+  if (!v.is_number_integer() || v.get<long long>() < 0) {
+    throw std::runtime_error(std::string("'") + key + "' is not a count: " + v.dump());
+  }
+  return v.get<long long>();
 }
 
 /// Two settings whose folder names are equal would overwrite each other's runs.
@@ -310,40 +321,47 @@ std::string cellFolderName(const CampaignCell& cell) {
 
 CampaignRunResult readRunSummary(const std::filesystem::path& summary_json) {
   if (!std::filesystem::exists(summary_json)) throw std::runtime_error(summary_json.string() + ": not written");
-  YAML::Node root;
+  Json root;
   try {
-    root = YAML::LoadFile(summary_json.string());  // JSON is YAML
-  } catch (const YAML::Exception& e) {
+    std::ifstream in(summary_json);
+    root = Json::parse(in);
+  } catch (const Json::exception& e) {
     throw std::runtime_error(summary_json.string() + ": unreadable: " + e.what());
   }
   CampaignRunResult r;
   try {
-    r.seed = requireField(root, "seed", summary_json).as<unsigned long>();
-    r.outcome = requireField(root, "outcome", summary_json).as<std::string>();
-    r.success = requireField(root, "success", summary_json).as<bool>();
-    r.goal_distance_m = numberOr(requireField(root, "goal_distance_m", summary_json), 0.0);
-    r.flight_time_s = numberOr(requireField(root, "flight_time_s", summary_json), 0.0);
-    r.min_clearance_m = numberOr(requireField(root, "min_clearance_m", summary_json), 0.0);
-    const YAML::Node est = requireField(root, "estimation", summary_json);
-    r.position_rmse_m = numberOr(est["position_rmse_m"], 0.0);
-    r.final_position_error_m = numberOr(est["final_position_error_m"], 0.0);
-    if (const YAML::Node perception = root["perception"]) {
-      r.visibility_mean = numberOr(perception["visibility_mean"], 0.0);
-      r.features_tracked_mean = numberOr(perception["features_tracked_mean"], 0.0);
+    const Json& seed = requireField(root, "seed", summary_json);
+    if (!seed.is_number_unsigned()) throw std::runtime_error("'seed' is not a seed: " + seed.dump());
+    r.seed = seed.get<unsigned long>();
+    r.outcome = requireField(root, "outcome", summary_json).get<std::string>();
+    r.success = requireField(root, "success", summary_json).get<bool>();
+    (void)requireField(root, "goal_distance_m", summary_json);
+    (void)requireField(root, "flight_time_s", summary_json);
+    (void)requireField(root, "min_clearance_m", summary_json);
+    r.goal_distance_m = numberOr(root, "goal_distance_m", 0.0);
+    r.flight_time_s = numberOr(root, "flight_time_s", 0.0);
+    r.min_clearance_m = numberOr(root, "min_clearance_m", 0.0);
+    const Json& est = requireField(root, "estimation", summary_json);
+    r.position_rmse_m = numberOr(est, "position_rmse_m", 0.0);
+    r.final_position_error_m = numberOr(est, "final_position_error_m", 0.0);
+    if (root.contains("perception")) {
+      const Json& perception = root.at("perception");
+      r.visibility_mean = numberOr(perception, "visibility_mean", 0.0);
+      r.features_tracked_mean = numberOr(perception, "features_tracked_mean", 0.0);
     }
-    const YAML::Node planner = requireField(root, "planner", summary_json);
-    r.solves = planner["solves"] ? planner["solves"].as<long long>() : 0;
-    r.feasible = planner["feasible"] ? planner["feasible"].as<long long>() : 0;
-    r.solve_p50_ms = numberOr(planner["solve_p50_ms"], 0.0);
-    const YAML::Node tasks = requireField(root, "tasks", summary_json);
-    if (tasks["planning"] && tasks["planning"]["deadline_misses"]) {
-      r.planning_misses = tasks["planning"]["deadline_misses"].as<long long>();
-    }
-    if (tasks["control"] && tasks["control"]["deadline_misses"]) {
-      r.control_misses = tasks["control"]["deadline_misses"].as<long long>();
-    }
-  } catch (const YAML::Exception& e) {
+    const Json& planner = requireField(root, "planner", summary_json);
+    r.solves = countOr0(planner, "solves");
+    r.feasible = countOr0(planner, "feasible");
+    r.solve_p50_ms = numberOr(planner, "solve_p50_ms", 0.0);
+    const Json& tasks = requireField(root, "tasks", summary_json);
+    if (tasks.contains("planning")) r.planning_misses = countOr0(tasks.at("planning"), "deadline_misses");
+    if (tasks.contains("control")) r.control_misses = countOr0(tasks.at("control"), "deadline_misses");
+  } catch (const Json::exception& e) {
     throw std::runtime_error(summary_json.string() + ": bad field: " + e.what());
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    if (what.rfind(summary_json.string() + ": ", 0) == 0) throw;
+    throw std::runtime_error(summary_json.string() + ": bad field: " + what);
   }
   r.completed = true;
   r.aborted = r.outcome == "aborted";

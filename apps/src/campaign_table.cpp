@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "aerobat/apps/campaign_command.hpp"
-#include "aerobat/apps/json_writer.hpp"
+#include "aerobat/apps/json_text.hpp"
 
 namespace aerobat::apps {
 namespace {
@@ -206,82 +206,69 @@ std::string campaignTableMarkdown(const CampaignArgs& args, const std::vector<Ca
 }
 
 std::string campaignTableJson(const CampaignArgs& args, const std::vector<CampaignCellResult>& cells) {
-  JsonWriter w;
-  w.beginObject().field("mission", args.mission).field("runs_per_setting", args.runs).field("base_seed", args.seed);
-  w.key("sets").beginArray();
-  for (const auto& s : args.sets) w.value(s);
-  w.endArray();
-  w.key("vary").beginArray();
-  for (const auto& [k, values] : args.varies) {
-    w.beginObject().field("key", k).key("values").beginArray();
-    for (const auto& v : values) w.value(v);
-    w.endArray().endObject();
-  }
-  w.endArray();
-  w.key("cells").beginArray();
+  Json j;
+  j["mission"] = args.mission;
+  j["runs_per_setting"] = args.runs;
+  j["base_seed"] = args.seed;
+  j["sets"] = args.sets;
+  j["vary"] = Json::array();
+  for (const auto& [k, values] : args.varies) j["vary"].push_back(Json{{"key", k}, {"values", values}});
+  j["cells"] = Json::array();
   for (const auto& c : cells) {
     const CellFigures f = figuresOf(c);
     const long ended = static_cast<long>(c.runs.size()) - c.aborted();  // the success rate's runs
-    w.beginObject();
-    w.key("settings").beginObject();
-    for (const auto& [k, v] : c.cell) w.field(k, v);
-    w.endObject();
-    w.field("folder", cellFolderName(c.cell))
-        .field("runs", static_cast<long>(c.runs.size()))
-        .field("completed", c.completed())
-        .field("successes", c.successes())
-        .field("aborted", c.aborted())
-        .field("success_rate", ended == 0 ? 0.0 : static_cast<double>(c.successes()) / static_cast<double>(ended));
-    w.key("outcomes").beginObject();
-    for (const auto& [o, n] : f.outcomes) w.field(o, n);
-    w.endObject();
-    w.field("crashed", f.crashed);
-    w.key("failed_seeds").beginArray();
-    for (const auto s : f.failed_seeds) w.value(s);
-    w.endArray();
-    w.key("aborted_seeds").beginArray();
-    for (const auto s : f.aborted_seeds) w.value(s);
-    w.endArray();
-    w.field("mean_flight_time_s", f.mean_flight_time_s)
-        .field("median_goal_distance_m", f.median_goal_distance_m)
-        .field("mean_position_rmse_m", f.mean_rmse_m)
-        .field("mean_final_position_error_m", f.mean_final_error_m)
-        .field("mean_visibility", f.mean_visibility)
-        .field("mean_features_tracked", f.mean_features_tracked)
-        .field("planner_feasible_ratio", f.feasible_ratio)
-        .field("planning_deadline_misses", f.planning_misses)
-        .field("control_deadline_misses", f.control_misses)
-        .field("mean_wall_s", f.mean_wall_s)
-        .field("speedup_vs_realtime", f.speedup);
-    w.key("run_results").beginArray();
+    Json cell;
+    cell["settings"] = Json::object();
+    for (const auto& [k, v] : c.cell) cell["settings"][k] = v;
+    cell["folder"] = cellFolderName(c.cell);
+    cell["runs"] = static_cast<long>(c.runs.size());
+    cell["completed"] = c.completed();
+    cell["successes"] = c.successes();
+    cell["aborted"] = c.aborted();
+    cell["success_rate"] = ended == 0 ? 0.0 : static_cast<double>(c.successes()) / static_cast<double>(ended);
+    cell["outcomes"] = Json::object();
+    for (const auto& [o, n] : f.outcomes) cell["outcomes"][o] = n;
+    cell["crashed"] = f.crashed;
+    cell["failed_seeds"] = f.failed_seeds;
+    cell["aborted_seeds"] = f.aborted_seeds;
+    cell["mean_flight_time_s"] = f.mean_flight_time_s;
+    cell["median_goal_distance_m"] = f.median_goal_distance_m;
+    cell["mean_position_rmse_m"] = f.mean_rmse_m;
+    cell["mean_final_position_error_m"] = f.mean_final_error_m;
+    cell["mean_visibility"] = f.mean_visibility;
+    cell["mean_features_tracked"] = f.mean_features_tracked;
+    cell["planner_feasible_ratio"] = f.feasible_ratio;
+    cell["planning_deadline_misses"] = f.planning_misses;
+    cell["control_deadline_misses"] = f.control_misses;
+    cell["mean_wall_s"] = f.mean_wall_s;
+    cell["speedup_vs_realtime"] = f.speedup;
+    cell["run_results"] = Json::array();
     for (const auto& r : c.runs) {
-      w.beginObject().field("seed", r.seed).field("completed", r.completed).field("aborted", r.aborted);
+      Json run{{"seed", r.seed}, {"completed", r.completed}, {"aborted", r.aborted}};
       if (!r.completed) {
-        w.field("failure", r.failure);
+        run["failure"] = r.failure;
       } else {
-        w.field("outcome", r.outcome)
-            .field("success", r.success)
-            .field("goal_distance_m", r.goal_distance_m)
-            .field("flight_time_s", r.flight_time_s)
-            .field("min_clearance_m", r.min_clearance_m)
-            .field("position_rmse_m", r.position_rmse_m)
-            .field("final_position_error_m", r.final_position_error_m)
-            .field("visibility_mean", r.visibility_mean)
-            .field("features_tracked_mean", r.features_tracked_mean)
-            .field("solves", r.solves)
-            .field("feasible", r.feasible)
-            .field("solve_p50_ms", r.solve_p50_ms)
-            .field("planning_deadline_misses", r.planning_misses)
-            .field("control_deadline_misses", r.control_misses)
-            .field("wall_s", r.wall_s);
+        run["outcome"] = r.outcome;
+        run["success"] = r.success;
+        run["goal_distance_m"] = r.goal_distance_m;
+        run["flight_time_s"] = r.flight_time_s;
+        run["min_clearance_m"] = r.min_clearance_m;
+        run["position_rmse_m"] = r.position_rmse_m;
+        run["final_position_error_m"] = r.final_position_error_m;
+        run["visibility_mean"] = r.visibility_mean;
+        run["features_tracked_mean"] = r.features_tracked_mean;
+        run["solves"] = r.solves;
+        run["feasible"] = r.feasible;
+        run["solve_p50_ms"] = r.solve_p50_ms;
+        run["planning_deadline_misses"] = r.planning_misses;
+        run["control_deadline_misses"] = r.control_misses;
+        run["wall_s"] = r.wall_s;
       }
-      w.endObject();
+      cell["run_results"].push_back(std::move(run));
     }
-    w.endArray();
-    w.endObject();
+    j["cells"].push_back(std::move(cell));
   }
-  w.endArray().endObject();
-  return w.str() + "\n";
+  return jsonText(j) + "\n";
 }
 
 }  // namespace aerobat::apps

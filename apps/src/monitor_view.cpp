@@ -3,7 +3,7 @@
 #include <cmath>
 #include <utility>
 
-#include "aerobat/apps/json_writer.hpp"
+#include "aerobat/apps/json_text.hpp"
 
 namespace aerobat::apps {
 
@@ -138,57 +138,57 @@ void MonitorView::printTable(std::FILE* out, int domain, const std::string& inte
 }
 
 std::string MonitorView::json(const char* type, double elapsed_s, double window_s, bool whole_run) const {
-  JsonWriter w;
-  w.beginObject().field("type", type).field("elapsed_s", elapsed_s);
-  w.key("topics").beginObject();
+  Json j;
+  j["type"] = type;
+  j["elapsed_s"] = elapsed_s;
+  j["topics"] = Json::object();
   for (const TopicId id : dds::kAllTopics) {
     const TopicMeter& m = meter(id);
-    w.key(dds::topicName(id)).beginObject();
-    w.field("received", static_cast<unsigned long long>(m.received()));
-    w.field("rate_hz", whole_run ? m.meanRateHz() : m.windowRateHz(window_s));
-    w.field("latency_p50_us", m.latencyUs(0.5, whole_run)).field("latency_p99_us", m.latencyUs(0.99, whole_run));
-    w.field("latency_max_us", m.latencyUs(1.0, whole_run));
-    w.field("dropped", static_cast<unsigned long long>(m.dropped()));
-    w.field("out_of_order", static_cast<unsigned long long>(m.outOfOrder()));
+    Json& t = j["topics"][std::string(dds::topicName(id))];
+    t["received"] = static_cast<unsigned long long>(m.received());
+    t["rate_hz"] = whole_run ? m.meanRateHz() : m.windowRateHz(window_s);
+    t["latency_p50_us"] = m.latencyUs(0.5, whole_run);
+    t["latency_p99_us"] = m.latencyUs(0.99, whole_run);
+    t["latency_max_us"] = m.latencyUs(1.0, whole_run);
+    t["dropped"] = static_cast<unsigned long long>(m.dropped());
+    t["out_of_order"] = static_cast<unsigned long long>(m.outOfOrder());
     const Watch& wt = watches_[index(id)];
     if (wt.known) {
-      w.field("deadline_ms", core::nsToSeconds(wt.deadline_ns) * 1e3);
-      w.field("deadline_missed", static_cast<unsigned long long>(wt.missed));
+      t["deadline_ms"] = core::nsToSeconds(wt.deadline_ns) * 1e3;
+      t["deadline_missed"] = static_cast<unsigned long long>(wt.missed);
     }
-    w.endObject();
   }
-  w.endObject();
-  w.key("tasks").beginObject();
+  j["tasks"] = Json::object();
   for (const auto& t : tasks_) {
-    w.key(t.name).beginObject();
-    w.field("rate_hz", t.rate_hz).field("deadline_ms", t.deadline_ms);
-    w.field("cycles", static_cast<unsigned long long>(t.cycles));
-    w.field("deadline_misses", static_cast<unsigned long long>(t.deadline_misses));
-    w.field("overruns", static_cast<unsigned long long>(t.overruns));
-    w.field("exec_p50_us", t.exec_p50_us).field("exec_p99_us", t.exec_p99_us).field("exec_max_us", t.exec_max_us);
-    w.field("jitter_p99_us", t.jitter_p99_us);
-    w.endObject();
+    j["tasks"][t.name] = Json{{"rate_hz", t.rate_hz},
+                              {"deadline_ms", t.deadline_ms},
+                              {"cycles", static_cast<unsigned long long>(t.cycles)},
+                              {"deadline_misses", static_cast<unsigned long long>(t.deadline_misses)},
+                              {"overruns", static_cast<unsigned long long>(t.overruns)},
+                              {"exec_p50_us", t.exec_p50_us},
+                              {"exec_p99_us", t.exec_p99_us},
+                              {"exec_max_us", t.exec_max_us},
+                              {"jitter_p99_us", t.jitter_p99_us}};
   }
-  w.endObject();
-  w.key("event_counts").beginObject();
-  for (const auto& [k, n] : event_counts_) w.field(k, static_cast<unsigned long long>(n));
-  w.endObject();
-  w.key("latest_events").beginArray();
+  j["event_counts"] = Json::object();
+  for (const auto& [k, n] : event_counts_) j["event_counts"][k] = static_cast<unsigned long long>(n);
+  j["latest_events"] = Json::array();
   for (const auto& e : latest_events_) {
-    w.beginObject().field("t_s", e.t_s).field("kind", e.kind).field("task", e.task);
-    w.field("cycle", static_cast<unsigned long long>(e.cycle)).field("value", e.value).field("detail", e.detail);
-    w.endObject();
+    j["latest_events"].push_back(Json{{"t_s", e.t_s},
+                                      {"kind", e.kind},
+                                      {"task", e.task},
+                                      {"cycle", static_cast<unsigned long long>(e.cycle)},
+                                      {"value", e.value},
+                                      {"detail", e.detail}});
   }
-  w.endArray();
   if (meter(TopicId::kTruth).received() > 0) {
     const auto& s = last_truth_;
-    w.key("vehicle").beginObject();
-    w.key("position").beginArray().value(s.x[0]).value(s.x[1]).value(s.x[2]).endArray();
-    w.field("speed_mps", speedOf(s)).field("clearance_m", s.clearance_m).field("goal_distance_m", s.goal_distance_m);
-    w.endObject();
+    j["vehicle"] = Json{{"position", Json::array({s.x[0], s.x[1], s.x[2]})},
+                        {"speed_mps", speedOf(s)},
+                        {"clearance_m", s.clearance_m},
+                        {"goal_distance_m", s.goal_distance_m}};
   }
-  w.endObject();
-  return w.str();
+  return jsonText(j);
 }
 
 }  // namespace aerobat::apps

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "aerobat/apps/json_writer.hpp"
+#include "aerobat/apps/json_text.hpp"
 #include "aerobat/apps/text_escape.hpp"
 
 namespace aerobat::apps {
@@ -73,20 +73,21 @@ void writePlanRow(std::ostream& f, const PlanRecord& pr) {
 }
 
 void writeEventLine(std::ostream& f, const core::Event& e) {
-  JsonWriter w;
-  w.beginObject()
-      .field("t_s", core::nsToSeconds(e.t_ns))
-      .field("kind", std::string(core::eventKindName(e.kind)))
-      .field("task", std::string(e.taskName()))
-      .field("cycle", static_cast<unsigned long long>(e.cycle));
+  Json j{{"t_s", core::nsToSeconds(e.t_ns)},
+         {"kind", std::string(core::eventKindName(e.kind))},
+         {"task", std::string(e.taskName())},
+         {"cycle", static_cast<unsigned long long>(e.cycle)}};
   if (e.kind == core::EventKind::kDeadlineMiss || e.kind == core::EventKind::kOverrun) {
-    w.field("exec_ms", core::nsToMs(e.exec_ns)).field("deadline_ms", core::nsToMs(e.deadline_ns));
+    j["exec_ms"] = core::nsToMs(e.exec_ns);
+    j["deadline_ms"] = core::nsToMs(e.deadline_ns);
   }
   if (e.kind == core::EventKind::kFault) {
-    w.field("fault", std::string(core::name(e.fault))).field("phase", std::string(core::name(e.fault_phase)));
+    j["fault"] = std::string(core::name(e.fault));
+    j["phase"] = std::string(core::name(e.fault_phase));
   }
-  w.field("value", e.value).field("detail", std::string(e.detailText())).endObject();
-  f << w.str() << "\n";
+  j["value"] = e.value;
+  j["detail"] = std::string(e.detailText());
+  f << jsonText(j) << "\n";
 }
 
 }  // namespace aerobat::apps

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "aerobat/apps/atomic_file.hpp"
-#include "aerobat/apps/json_writer.hpp"
+#include "aerobat/apps/json_text.hpp"
 #include "aerobat/core/config.hpp"
 
 namespace aerobat::apps {
@@ -29,24 +29,17 @@ RunHeader runHeaderOf(const Mission& mission, const RunArgs& args) {
 }
 
 void writeRunHeader(const std::filesystem::path& dir, const RunHeader& h) {
-  JsonWriter w;
-  w.beginObject()
-      .field("mission", h.mission)
-      .field("seed", static_cast<unsigned long long>(h.seed))
-      .field("clock", std::string(core::name(h.clock)))
-      .field("estimator", std::string(core::name(h.estimator)))
-      .field("map", std::string(core::name(h.map)));
-  w.key("goal").beginArray().value(h.goal_W.x()).value(h.goal_W.y()).value(h.goal_W.z()).endArray();
-  w.field("goal_tolerance_m", h.goal_tolerance_m)
-      .field("time_limit_s", h.time_limit_s)
-      .field("world", h.world_path.string());
-  if (!h.faults.empty()) {
-    w.key("faults").beginArray();
-    for (const auto& f : h.faults) w.value(f);
-    w.endArray();
-  }
-  w.endObject();
-  writeFileAtomically(dir / "run.json", w.str() + "\n");
+  Json j{{"mission", h.mission},
+         {"seed", static_cast<unsigned long long>(h.seed)},
+         {"clock", std::string(core::name(h.clock))},
+         {"estimator", std::string(core::name(h.estimator))},
+         {"map", std::string(core::name(h.map))},
+         {"goal", Json::array({h.goal_W.x(), h.goal_W.y(), h.goal_W.z()})},
+         {"goal_tolerance_m", h.goal_tolerance_m},
+         {"time_limit_s", h.time_limit_s},
+         {"world", h.world_path.string()}};
+  if (!h.faults.empty()) j["faults"] = h.faults;
+  writeFileAtomically(dir / "run.json", jsonText(j) + "\n");
 }
 
 namespace {

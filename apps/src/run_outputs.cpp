@@ -9,7 +9,7 @@
 #include <octomap/OcTree.h>
 
 #include "aerobat/apps/atomic_file.hpp"
-#include "aerobat/apps/json_writer.hpp"
+#include "aerobat/apps/json_text.hpp"
 #include "aerobat/apps/report_svg.hpp"
 #include "aerobat/core/config.hpp"
 #include "aerobat/core/rotation.hpp"
@@ -262,62 +262,45 @@ void summariseLog(const FlightLog& log, RunSummary& s) {
 }
 
 std::string summaryJson(const RunSummary& s) {
-  JsonWriter w;
-  w.beginObject()
-      .field("mission", s.mission)
-      .field("seed", static_cast<unsigned long long>(s.seed))
-      .field("clock", std::string(core::name(s.clock)))
-      .field("exec_time", s.clock == core::ClockKind::kRealtime ? "wall" : (s.exec_time_measured ? "measured" : "injected"))
-      .field("outcome", std::string(core::name(s.outcome)))
-      .field("success", s.success)
-      .field("goal_distance_m", s.goal_distance_m)
-      .field("flight_time_s", s.flight_time_s)
-      .field("min_clearance_m", s.min_clearance_m);
-  w.key("estimation")
-      .beginObject()
-      .field("estimator", std::string(core::name(s.estimator)))
-      .field("position_rmse_m", s.position_rmse_m)
-      .field("final_position_error_m", s.final_position_error_m)
-      .field("divergences", static_cast<unsigned long long>(s.divergences))
-      .field("frames_dropped", static_cast<unsigned long long>(s.frames_dropped))
-      .field("position_error_mean_m", s.position_error_mean_m)
-      .field("position_cov_trace_mean_m2", s.position_cov_trace_mean_m2)
-      .field("position_cov_trace_final_m2", s.position_cov_trace_final_m2)
-      .field("nees_position_per_dof", s.nees_position_per_dof)
-      .field("nees_attitude_per_dof", s.nees_attitude_per_dof)
-      .endObject();
-  w.key("perception")
-      .beginObject()
-      .field("frames", static_cast<unsigned long long>(s.perception_frames))
-      .field("visibility_mean", s.visibility_mean)
-      .field("features_tracked_mean", s.features_tracked_mean)
-      .endObject();
-  w.key("planner")
-      .beginObject()
-      .field("solves", s.solves)
-      .field("feasible", s.feasible)
-      .field("solve_p50_ms", s.solve_p50_ms)
-      .field("solve_p99_ms", s.solve_p99_ms)
-      .field("cycle_p99_ms", s.cycle_p99_ms)
-      .field("plan_visibility_mean", s.plan_visibility_mean)
-      .endObject();
+  Json j{{"mission", s.mission},
+         {"seed", static_cast<unsigned long long>(s.seed)},
+         {"clock", std::string(core::name(s.clock))},
+         {"exec_time", s.clock == core::ClockKind::kRealtime ? "wall" : (s.exec_time_measured ? "measured" : "injected")},
+         {"outcome", std::string(core::name(s.outcome))},
+         {"success", s.success},
+         {"goal_distance_m", s.goal_distance_m},
+         {"flight_time_s", s.flight_time_s},
+         {"min_clearance_m", s.min_clearance_m}};
+  j["estimation"] = Json{{"estimator", std::string(core::name(s.estimator))},
+                         {"position_rmse_m", s.position_rmse_m},
+                         {"final_position_error_m", s.final_position_error_m},
+                         {"divergences", static_cast<unsigned long long>(s.divergences)},
+                         {"frames_dropped", static_cast<unsigned long long>(s.frames_dropped)},
+                         {"position_error_mean_m", s.position_error_mean_m},
+                         {"position_cov_trace_mean_m2", s.position_cov_trace_mean_m2},
+                         {"position_cov_trace_final_m2", s.position_cov_trace_final_m2},
+                         {"nees_position_per_dof", s.nees_position_per_dof},
+                         {"nees_attitude_per_dof", s.nees_attitude_per_dof}};
+  j["perception"] = Json{{"frames", static_cast<unsigned long long>(s.perception_frames)},
+                         {"visibility_mean", s.visibility_mean},
+                         {"features_tracked_mean", s.features_tracked_mean}};
+  j["planner"] = Json{{"solves", s.solves},
+                      {"feasible", s.feasible},
+                      {"solve_p50_ms", s.solve_p50_ms},
+                      {"solve_p99_ms", s.solve_p99_ms},
+                      {"cycle_p99_ms", s.cycle_p99_ms},
+                      {"plan_visibility_mean", s.plan_visibility_mean}};
   if (s.observed_map) {
-    w.key("mapping")
-        .beginObject()
-        .field("updates", s.map_updates)
-        .field("update_p50_ms", s.map_update_p50_ms)
-        .field("update_p99_ms", s.map_update_p99_ms)
-        .endObject();
+    j["mapping"] = Json{{"updates", s.map_updates},
+                        {"update_p50_ms", s.map_update_p50_ms},
+                        {"update_p99_ms", s.map_update_p99_ms}};
   }
-  w.key("tasks").beginObject();
-  for (const auto& t : s.tasks) w.key(t.name).raw(middleware::toJson(t));
-  w.endObject();
-  w.field("dds", s.dds_active).field("dropped_log_records", static_cast<unsigned long long>(s.dropped_logs));
-  w.key("setup").beginArray();
-  for (const auto& line : s.setup_report) w.value(line);
-  w.endArray();
-  w.endObject();
-  return w.str() + "\n";
+  j["tasks"] = Json::object();
+  for (const auto& t : s.tasks) j["tasks"][t.name] = Json::parse(middleware::toJson(t));
+  j["dds"] = s.dds_active;
+  j["dropped_log_records"] = static_cast<unsigned long long>(s.dropped_logs);
+  j["setup"] = s.setup_report;
+  return jsonText(j) + "\n";
 }
 
 void prepareOutputDir(const std::filesystem::path& dir) {

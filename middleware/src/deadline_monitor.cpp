@@ -2,28 +2,9 @@
 
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
 namespace aerobat::middleware {
-namespace {
-
-std::string jsonString(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\u%04x", static_cast<unsigned>(c));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-}  // namespace
-
 TaskConfig DeadlineMonitor::defaultConfig() {
   return TaskConfig::make("monitor", 10.0, 100.0);
 }
@@ -123,12 +104,9 @@ std::uint64_t DeadlineMonitor::missRecordsDropped() const {
 }
 
 std::string DeadlineMonitor::tasksJson() const {
-  std::string out = "{";
-  for (const TaskStatsSnapshot& s : executor_.snapshots()) {
-    if (out.size() > 1) out += ", ";
-    out += jsonString(s.name) + ": " + toJson(s);
-  }
-  return out + "}";
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const TaskStatsSnapshot& s : executor_.snapshots()) j[s.name] = nlohmann::ordered_json::parse(toJson(s));
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace aerobat::middleware

@@ -1,32 +1,8 @@
 #include "aerobat/middleware/task_stats.hpp"
 
-#include <cstdint>
-#include <cstdio>
+#include <nlohmann/json.hpp>
 
 namespace aerobat::middleware {
-namespace {
-
-void appendRaw(std::string& out, const char* key, const char* value) {
-  if (out.size() > 1) out += ", ";
-  out += '"';
-  out += key;
-  out += "\": ";
-  out += value;
-}
-
-void appendField(std::string& out, const char* key, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  appendRaw(out, key, buf);
-}
-
-void appendField(std::string& out, const char* key, std::uint64_t v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%llu", static_cast<unsigned long long>(v));
-  appendRaw(out, key, buf);
-}
-
-}  // namespace
 
 TaskStatsSnapshot TaskStats::snapshot() const {
   TaskStatsSnapshot s;
@@ -45,19 +21,17 @@ TaskStatsSnapshot TaskStats::snapshot() const {
 }
 
 std::string toJson(const TaskStatsSnapshot& s) {
-  std::string out = "{";
-  appendField(out, "rate_hz", s.rate_hz);
-  appendField(out, "deadline_ms", s.deadline_ms);
-  appendField(out, "cycles", s.cycles);
-  appendField(out, "deadline_misses", s.deadline_misses);
-  appendField(out, "overruns", s.overruns);
-  appendField(out, "exec_p50_us", s.exec_p50_us);
-  appendField(out, "exec_p99_us", s.exec_p99_us);
-  appendField(out, "exec_max_us", s.exec_max_us);
-  appendField(out, "jitter_p99_us", s.jitter_p99_us);
-  appendField(out, "jitter_max_us", s.jitter_max_us);
-  out += "}";
-  return out;
+  const nlohmann::ordered_json j{{"rate_hz", s.rate_hz},
+                                 {"deadline_ms", s.deadline_ms},
+                                 {"cycles", s.cycles},
+                                 {"deadline_misses", s.deadline_misses},
+                                 {"overruns", s.overruns},
+                                 {"exec_p50_us", s.exec_p50_us},
+                                 {"exec_p99_us", s.exec_p99_us},
+                                 {"exec_max_us", s.exec_max_us},
+                                 {"jitter_p99_us", s.jitter_p99_us},
+                                 {"jitter_max_us", s.jitter_max_us}};
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace aerobat::middleware

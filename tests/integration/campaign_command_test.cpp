@@ -241,6 +241,42 @@ TEST(CampaignRunSummary, AnAbortedOutcomeMarksTheRunAborted) {
   EXPECT_FALSE(readRunSummary(dir / "t.json").aborted);
 }
 
+// summary.json read back through nlohmann: non-finite numbers were written as null (0 here),
+// integers and doubles alike are numbers; a missing or mistyped field names the file.
+TEST(CampaignRunSummary, NullsAreZeroAndBadFieldsNameTheFile) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "campaign_summary_nlohmann";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "s.json") << R"({"seed":4,"outcome":"timeout","success":false,"goal_distance_m":null,)"
+                                   R"("flight_time_s":2.0,"min_clearance_m":1,"estimation":{"position_rmse_m":null},)"
+                                   R"("planner":{"solves":3,"solve_p50_ms":1.5},"tasks":{"planning":{"deadline_misses":2}}})";
+  const CampaignRunResult r = readRunSummary(dir / "s.json");
+  EXPECT_EQ(r.seed, 4U);
+  EXPECT_EQ(r.goal_distance_m, 0.0);
+  EXPECT_EQ(r.flight_time_s, 2.0);
+  EXPECT_EQ(r.min_clearance_m, 1.0);
+  EXPECT_EQ(r.position_rmse_m, 0.0);
+  EXPECT_EQ(r.solves, 3);
+  EXPECT_EQ(r.feasible, 0);
+  EXPECT_EQ(r.solve_p50_ms, 1.5);
+  EXPECT_EQ(r.planning_misses, 2);
+  EXPECT_EQ(r.control_misses, 0);
+  const auto errorOf = [](const std::filesystem::path& file) -> std::string {
+    try {
+      (void)readRunSummary(file);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::ofstream(dir / "m.json") << R"({"seed":4,"outcome":"timeout"})";
+  EXPECT_EQ(errorOf(dir / "m.json"), (dir / "m.json").string() + ": missing field 'success'");
+  std::ofstream(dir / "b.json") << R"({"seed":4,"outcome":7,"success":false})";
+  EXPECT_EQ(errorOf(dir / "b.json").rfind((dir / "b.json").string() + ": bad field: ", 0), 0U) << errorOf(dir / "b.json");
+  std::ofstream(dir / "u.json") << R"({"seed":4,)";
+  EXPECT_EQ(errorOf(dir / "u.json").rfind((dir / "u.json").string() + ": unreadable: ", 0), 0U) << errorOf(dir / "u.json");
+  EXPECT_EQ(errorOf(dir / "none.json"), (dir / "none.json").string() + ": not written");
+}
+
 TEST(CampaignCommand, AnInterruptedCampaignCountsItsStoppedRunsAsAbortedNotCrashed) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "campaign_interrupt";
   std::filesystem::remove_all(dir);

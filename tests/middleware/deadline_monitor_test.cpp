@@ -2,8 +2,10 @@
 #include "aerobat/middleware/deadline_monitor.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 #include "aerobat/middleware/lockstep_executor.hpp"
 #include "test_tasks.hpp"
@@ -87,18 +89,24 @@ TEST(DeadlineMonitor, TasksJsonHasEveryTaskAndField) {
   exec.add(monitor);
   exec.run(1000 * kNsPerMs);
   const std::string json = monitor.tasksJson();
-  EXPECT_EQ(json.front(), '{');
-  EXPECT_EQ(json.back(), '}');
-  EXPECT_NE(json.find("\"control\": {\"rate_hz\": 100, \"deadline_ms\": 10, \"cycles\": 100, "
-                      "\"deadline_misses\": 0, \"overruns\": 0, \"exec_p50_us\": "),
-            std::string::npos)
+  const auto j = nlohmann::ordered_json::parse(json);
+  ASSERT_TRUE(j.contains("control")) << json;
+  const auto& c = j.at("control");
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : c.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"rate_hz", "deadline_ms", "cycles", "deadline_misses", "overruns",
+                                            "exec_p50_us", "exec_p99_us", "exec_max_us", "jitter_p99_us",
+                                            "jitter_max_us"}))
       << json;
-  EXPECT_NE(json.find("\"monitor\": {\"rate_hz\": 10, \"deadline_ms\": 100, \"cycles\": 10,"),
-            std::string::npos)
-      << json;
-  for (const char* key : {"exec_p99_us", "exec_max_us", "jitter_p99_us"}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key;
-  }
+  EXPECT_EQ(c.at("rate_hz").get<double>(), 100.0);
+  EXPECT_EQ(c.at("deadline_ms").get<double>(), 10.0);
+  EXPECT_EQ(c.at("cycles").get<long>(), 100);
+  EXPECT_EQ(c.at("deadline_misses").get<long>(), 0);
+  EXPECT_EQ(c.at("overruns").get<long>(), 0);
+  ASSERT_TRUE(j.contains("monitor")) << json;
+  EXPECT_EQ(j.at("monitor").at("rate_hz").get<double>(), 10.0);
+  EXPECT_EQ(j.at("monitor").at("deadline_ms").get<double>(), 100.0);
+  EXPECT_EQ(j.at("monitor").at("cycles").get<long>(), 10);
 }
 
 }  // namespace

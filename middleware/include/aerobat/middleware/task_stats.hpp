@@ -34,7 +34,7 @@ struct TaskStatsSnapshot {
   double jitter_max_us = 0.0;  ///< extra, not required by summary.json
 };
 
-/// `{"rate_hz": .., "deadline_ms": .., "cycles": .., ...}` (one task's summary.json object).
+/// `{"rate_hz":..,"deadline_ms":..,"cycles":..,...}` (one task's summary.json object; nlohmann).
 [[nodiscard]] std::string toJson(const TaskStatsSnapshot& s);
 
 /// Lock-free statistics of one task.
