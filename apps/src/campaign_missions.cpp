@@ -8,12 +8,12 @@
 #include <set>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/campaign_backend.hpp"
 #include "aerobat/apps/campaign_command.hpp"
+#include "aerobat/apps/json_text.hpp"
 #include "aerobat/apps/run_outputs.hpp"
 #include "aerobat/core/config.hpp"
 
@@ -148,7 +148,6 @@ std::string missionsTableMarkdown(const CampaignArgs& args, const std::vector<Ca
 }
 
 std::string missionsTableJson(const CampaignArgs& args, const std::vector<CampaignMissionResult>& missions) {
-  using Json = nlohmann::ordered_json;
   Json j{{"runs", args.runs}, {"seed", args.seed}, {"sets", args.sets}, {"missions", Json::array()}};
   for (const auto& m : missions) {
     Json settings = Json::array();
@@ -174,7 +173,7 @@ std::string missionsTableJson(const CampaignArgs& args, const std::vector<Campai
     j["missions"].push_back(
         {{"mission", m.name}, {"file", m.file}, {"tags", m.tags}, {"folder", m.name}, {"settings", settings}});
   }
-  return j.dump(2) + "\n";
+  return jsonText(j, 2) + "\n";
 }
 
 int campaignOfMissions(const CampaignArgs& args, const std::filesystem::path& exe) {

@@ -2,8 +2,8 @@
 
 namespace aerobat::apps {
 
-std::string jsonText(const Json& j) {
-  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
+std::string jsonText(const Json& j, int indent) {
+  return j.dump(indent, ' ', false, Json::error_handler_t::replace);
 }
 
 }  // namespace aerobat::apps
