@@ -61,17 +61,6 @@ std::string joined(const std::vector<std::string>& v, const char* sep) {
 
 }  // namespace
 
-std::pair<double, double> wilsonInterval(long k, long n) {
-  if (n <= 0) return {0.0, 1.0};
-  constexpr double z = 1.959963984540054;
-  const double nn = static_cast<double>(n);
-  const double p = static_cast<double>(k) / nn;
-  const double denom = 1.0 + z * z / nn;
-  const double centre = (p + z * z / (2.0 * nn)) / denom;
-  const double half = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
-
 std::string missionsTableMarkdown(const CampaignArgs& args, const std::vector<CampaignMissionResult>& missions) {
   std::ostringstream os;
   os.setf(std::ios::fixed);

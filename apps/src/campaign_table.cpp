@@ -7,23 +7,10 @@
 
 #include "aerobat/apps/campaign_command.hpp"
 #include "aerobat/apps/json_text.hpp"
+#include "aerobat/core/stats.hpp"
 
 namespace aerobat::apps {
 namespace {
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  double s = 0.0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /// Aggregates of one cell, shared by the markdown and JSON tables.
 struct CellFigures {
@@ -78,14 +65,14 @@ CellFigures figuresOf(const CampaignCellResult& c) {
     sim_s += r.flight_time_s;
     wall_s += r.wall_s;
   }
-  f.mean_flight_time_s = mean(flight);
-  f.median_goal_distance_m = median(goal);
-  f.mean_rmse_m = mean(rmse);
-  f.mean_final_error_m = mean(final_err);
-  f.mean_visibility = mean(visibility);
-  f.mean_features_tracked = mean(tracked);
+  f.mean_flight_time_s = core::mean(flight);
+  f.median_goal_distance_m = core::median(goal);
+  f.mean_rmse_m = core::mean(rmse);
+  f.mean_final_error_m = core::mean(final_err);
+  f.mean_visibility = core::mean(visibility);
+  f.mean_features_tracked = core::mean(tracked);
   f.feasible_ratio = solves ? static_cast<double>(feasible) / static_cast<double>(solves) : 0.0;
-  f.mean_wall_s = mean(wall);
+  f.mean_wall_s = core::mean(wall);
   f.speedup = wall_s > 0.0 ? sim_s / wall_s : 0.0;
   return f;
 }

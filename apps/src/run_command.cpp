@@ -15,6 +15,7 @@
 #include "aerobat/apps/run_header.hpp"
 #include "aerobat/apps/stack.hpp"
 #include "aerobat/apps/text_files_sink.hpp"
+#include "aerobat/core/stats.hpp"
 #include "aerobat/core/wall_clock.hpp"
 #include "aerobat/middleware/clock.hpp"
 #include "aerobat/middleware/make_executor.hpp"
@@ -221,8 +222,8 @@ RunSummary flyMission(const Mission& mission_file, const RunArgs& args, FlightLo
     const MappingTask& mapping = *stack->mapping;
     s.observed_map = true;
     s.map_updates = static_cast<long long>(mapping.updateTimesMs().size());
-    s.map_update_p50_ms = percentile(mapping.updateTimesMs(), 0.5);
-    s.map_update_p99_ms = percentile(mapping.updateTimesMs(), 0.99);
+    s.map_update_p50_ms = core::percentile(mapping.updateTimesMs(), 0.5);
+    s.map_update_p99_ms = core::percentile(mapping.updateTimesMs(), 0.99);
     telemetry.log().observed_tree = mapping.observedTree();
   }
   if (log_out) *log_out = std::move(telemetry.log());

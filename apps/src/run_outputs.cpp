@@ -13,19 +13,11 @@
 #include "aerobat/apps/report_svg.hpp"
 #include "aerobat/core/config.hpp"
 #include "aerobat/core/rotation.hpp"
+#include "aerobat/core/stats.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/octree_binary.hpp"
 
 namespace aerobat::apps {
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double idx = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(idx));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 namespace {
 
@@ -255,9 +247,9 @@ void summariseLog(const FlightLog& log, RunSummary& s) {
     cycle.push_back(p->cycle_ms);
   }
   s.plan_visibility_mean = s.feasible > 0 ? plan_vis / static_cast<double>(s.feasible) : 0.0;
-  s.solve_p50_ms = percentile(solve, 0.5);
-  s.solve_p99_ms = percentile(solve, 0.99);
-  s.cycle_p99_ms = percentile(cycle, 0.99);
+  s.solve_p50_ms = core::percentile(solve, 0.5);
+  s.solve_p99_ms = core::percentile(solve, 0.99);
+  s.cycle_p99_ms = core::percentile(cycle, 0.99);
   s.dropped_logs = log.dropped_logs;
 }
 

@@ -14,6 +14,7 @@
 #include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/run_header.hpp"
 #include "aerobat/core/config.hpp"
+#include "aerobat/core/stats.hpp"
 #include "aerobat/sim/world.hpp"
 
 namespace aerobat::apps {
@@ -137,9 +138,9 @@ void summarisePlans(const std::filesystem::path& dir, RunSummary& s) {
     solve.push_back(number(row[cs], file));
     cycle.push_back(number(row[cc], file));
   }
-  s.solve_p50_ms = percentile(solve, 0.5);
-  s.solve_p99_ms = percentile(solve, 0.99);
-  s.cycle_p99_ms = percentile(cycle, 0.99);
+  s.solve_p50_ms = core::percentile(solve, 0.5);
+  s.solve_p99_ms = core::percentile(solve, 0.99);
+  s.cycle_p99_ms = core::percentile(cycle, 0.99);
 }
 
 /// The outcome the events name (incomplete when none does) and the divergences.

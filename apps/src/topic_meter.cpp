@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "aerobat/core/stats.hpp"
+
 namespace aerobat::apps {
 
 void TopicMeter::onSample(std::uint64_t seq, core::TimeNs t_publish_ns, core::TimeNs t_recv_ns) {
@@ -27,17 +29,9 @@ void TopicMeter::onSample(std::uint64_t seq, core::TimeNs t_publish_ns, core::Ti
   if (all_latency_ns_.size() < kMaxLatencies) all_latency_ns_.push_back(lat);
 }
 
-namespace {
-double percentileUs(std::vector<core::TimeNs> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return static_cast<double>(v[k]) / 1e3;
-}
-}  // namespace
 
 double TopicMeter::latencyUs(double q, bool whole_run) const {
-  return percentileUs(whole_run ? all_latency_ns_ : window_latency_ns_, q);
+  return core::nearestRankPercentile(whole_run ? all_latency_ns_ : window_latency_ns_, q) / 1e3;
 }
 
 double TopicMeter::windowRateHz(double window_s) const noexcept {

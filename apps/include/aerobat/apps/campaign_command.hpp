@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "aerobat/apps/cli.hpp"
+#include "aerobat/core/stats.hpp"
 
 namespace aerobat::apps {
 
@@ -111,8 +112,8 @@ struct CampaignMissionResult {
   std::vector<std::string> tags;      ///< the mission's `tags:` (empty when it has none)
   std::vector<CampaignCellResult> cells;
 };
-/// The 95 % Wilson score interval of k successes in n runs, [lo, hi] in [0, 1] ({0, 1} for n = 0).
-[[nodiscard]] std::pair<double, double> wilsonInterval(long k, long n);
+/// The 95 % Wilson score interval of a success rate (core/stats.hpp).
+using core::wilsonInterval;
 [[nodiscard]] std::string missionsTableMarkdown(const CampaignArgs& args, const std::vector<CampaignMissionResult>& missions);
 [[nodiscard]] std::string missionsTableJson(const CampaignArgs& args, const std::vector<CampaignMissionResult>& missions);
 

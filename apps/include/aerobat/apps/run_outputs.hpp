@@ -64,8 +64,6 @@ struct RunSummary {
   int stop_signal = 0;  ///< the signal that stopped the run (SIGINT, ...); 0: none
 };
 
-/// Percentile q in [0, 1] of `v` (linear interpolation; 0 for an empty vector).
-[[nodiscard]] double percentile(std::vector<double> v, double q);
 
 /// Fill the estimation and planner figures of `s` from the flight log.
 void summariseLog(const FlightLog& log, RunSummary& s);
