@@ -20,10 +20,12 @@
 
 #include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/campaign_backend.hpp"
+#include "aerobat/apps/campaign_paths_svg.hpp"
 #include "aerobat/apps/campaign_slurm.hpp"
 #include "aerobat/apps/json_text.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/run_outputs.hpp"
+#include "aerobat/apps/svg_map.hpp"
 #include "aerobat/core/config.hpp"
 
 extern char** environ;
@@ -164,6 +166,36 @@ void validateCampaign(const CampaignArgs& args, const std::vector<CampaignCell>&
       (void)loadMission(args.mission, sets, args.seed);
     } catch (const core::ConfigError& e) {
       throw core::ConfigError(asVaryError(e.what(), cell));
+    }
+  }
+}
+
+/// DIR/<setting>.paths.svg for every setting: its runs' flown paths over the world of the
+/// setting's mission. A setting whose mission no longer loads is skipped with a message (the
+/// runs and tables are written already).
+void writeCampaignPictures(const CampaignArgs& args, const std::vector<CampaignCellResult>& results,
+                           const std::filesystem::path& out) {
+  for (const auto& c : results) {
+    std::vector<std::string> sets = args.sets;
+    for (const auto& [k, v] : c.cell) sets.push_back(k + "=" + v);
+    const std::string folder = cellFolderName(c.cell);
+    try {
+      const Mission m = loadMission(args.mission, sets, args.seed);
+      CampaignPathsPicture pic;
+      pic.title = "aerobat campaign — " + args.mission + (c.cell.empty() ? "" : " — " + campaignCellLabel(c.cell));
+      pic.notes.push_back("flown paths (truth, top-down) of every run, seeds " + std::to_string(args.seed) + "–" +
+                          std::to_string(args.seed + static_cast<unsigned long>(std::max(args.runs, 1L)) - 1));
+      pic.walls = wallGrid(*m.world);
+      pic.start = m.start.position_W.head<2>();
+      pic.goal = m.goal.position_W.head<2>();
+      pic.goal_tolerance_m = m.goal.tolerance_m;
+      for (const auto& r : c.runs) {
+        const auto dir = out / folder / ("seed_" + std::to_string(r.seed));
+        pic.runs.push_back(readCampaignRunPath(dir, r.seed, r.completed ? r.outcome : std::string()));
+      }
+      writeFileAtomically(out / (folder + ".paths.svg"), renderCampaignPathsSvg(pic));
+    } catch (const std::exception& e) {
+      std::printf("campaign: no %s.paths.svg: %s\n", folder.c_str(), e.what());
     }
   }
 }
@@ -443,6 +475,7 @@ int campaignOfOneMission(const CampaignArgs& given, const std::filesystem::path&
   const std::string md = campaignTableMarkdown(args, results);
   writeFileAtomically(out / "table.md", md);
   writeFileAtomically(out / "table.json", campaignTableJson(args, results));
+  writeCampaignPictures(args, results, out);
   std::printf("\n%s\ntables in %s and %s\n", md.c_str(), (out / "table.md").string().c_str(),
               (out / "table.json").string().c_str());
   if (interrupted) std::printf("campaign interrupted: %zu of %zu runs finished\n", finished, jobs.size());

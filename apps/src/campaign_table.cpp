@@ -189,6 +189,9 @@ std::string campaignTableMarkdown(const CampaignArgs& args, const std::vector<Ca
           " | " + seedList(f.failed_seeds) + " | " + seedList(f.aborted_seeds) + " | " + fmt("%.1f", f.mean_visibility) +
           " | " + fmt("%.1f", f.mean_features_tracked) + " |\n";
   }
+  md += "\nFlown paths, one picture per setting (reached blue, collided red with × where, other outcomes grey):";
+  for (const auto& c : cells) md += " [" + campaignCellLabel(c.cell) + "](" + cellFolderName(c.cell) + ".paths.svg)";
+  md += "\n";
   return md;
 }
 
@@ -208,6 +211,7 @@ std::string campaignTableJson(const CampaignArgs& args, const std::vector<Campai
     cell["settings"] = Json::object();
     for (const auto& [k, v] : c.cell) cell["settings"][k] = v;
     cell["folder"] = cellFolderName(c.cell);
+    cell["paths_svg"] = cellFolderName(c.cell) + ".paths.svg";
     cell["runs"] = static_cast<long>(c.runs.size());
     cell["completed"] = c.completed();
     cell["successes"] = c.successes();

@@ -5,56 +5,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include "aerobat/apps/svg_map.hpp"
 #include "aerobat/apps/text_escape.hpp"
 
 namespace aerobat::apps {
 namespace {
 
-std::string fmt(double v, int prec = 2) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*f", prec, v);
-  return buf;
-}
-
-/// World (m) to map-panel pixels, y flipped.
-struct MapFrame {
-  double x0 = 0, y0 = 0, x1 = 1, y1 = 1, scale = 10, left = 0, top = 0;
-  [[nodiscard]] double px(double x) const { return left + (x - x0) * scale; }
-  [[nodiscard]] double py(double y) const { return top + (y1 - y) * scale; }
-};
-
-/// Runs of equal cells per row, drawn as rectangles (far fewer elements than cells).
-void drawGrid(std::ostringstream& os, const ReportGrid& g, const MapFrame& f, std::uint8_t value,
-              const std::string& fill) {
-  if (g.cells.empty()) return;
-  os << "<g fill=\"" << fill << "\" stroke=\"none\" shape-rendering=\"crispEdges\">\n";
-  for (int r = 0; r < g.height; ++r) {
-    int c = 0;
-    while (c < g.width) {
-      if (g.cells[static_cast<std::size_t>(r) * g.width + c] != value) {
-        ++c;
-        continue;
-      }
-      const int c0 = c;
-      while (c < g.width && g.cells[static_cast<std::size_t>(r) * g.width + c] == value) ++c;
-      const double x = g.origin_x + c0 * g.resolution;
-      const double y = g.origin_y + (r + 1) * g.resolution;
-      os << "<rect x=\"" << fmt(f.px(x)) << "\" y=\"" << fmt(f.py(y)) << "\" width=\""
-         << fmt((c - c0) * g.resolution * f.scale + 0.3) << "\" height=\"" << fmt(g.resolution * f.scale + 0.3)
-         << "\"/>\n";
-    }
-  }
-  os << "</g>\n";
-}
-
-void drawPolyline(std::ostringstream& os, const std::vector<Eigen::Vector2d>& pts, const MapFrame& f,
-                  const std::string& stroke, double width, const std::string& extra = "") {
-  if (pts.size() < 2) return;
-  os << "<polyline fill=\"none\" stroke=\"" << stroke << "\" stroke-width=\"" << fmt(width) << "\" " << extra
-     << " points=\"";
-  for (const auto& p : pts) os << fmt(f.px(p.x()), 1) << "," << fmt(f.py(p.y()), 1) << " ";
-  os << "\"/>\n";
-}
+std::string fmt(double v, int prec = 2) { return svgNumber(v, prec); }
 
 void drawLegend(std::ostringstream& os, double x, double y) {
   const std::pair<const char*, const char*> items[] = {
@@ -178,23 +135,15 @@ void drawVisibilityPlot(std::ostringstream& os, const ReportData& d, double left
 }  // namespace
 
 std::string renderReportSvg(const ReportData& d) {
-  MapFrame f;
-  const auto& g = d.true_walls;
-  f.x0 = g.origin_x;
-  f.y0 = g.origin_y;
-  f.x1 = g.origin_x + g.width * g.resolution;
-  f.y1 = g.origin_y + g.height * g.resolution;
-  const double map_w_m = std::max(f.x1 - f.x0, 1.0), map_h_m = std::max(f.y1 - f.y0, 1.0);
-  f.scale = std::min(760.0 / map_w_m, 620.0 / map_h_m);
-  f.left = 20;
-  f.top = std::max(70.0, 44.0 + 14.0 * static_cast<double>(d.notes.size()));
-  const double map_w = map_w_m * f.scale, map_h = map_h_m * f.scale;
-  const double side_left = f.left + map_w + 30, side_w = 520;
+  const double top = std::max(70.0, 44.0 + 14.0 * static_cast<double>(d.notes.size()));
+  const SvgMapPanel f(d.true_walls, 20, top, 760.0, 620.0);
+  const double map_w = f.width(), map_h = f.height();
+  const double side_left = 20 + map_w + 30, side_w = 520;
   const double timings_h = 54.0 * static_cast<double>(d.tasks.size()) + 40;
   const double width = side_left + side_w + 20;
-  const double error_top = f.top + 130 + timings_h + 30, error_h = 110;
+  const double error_top = top + 130 + timings_h + 30, error_h = 110;
   const double vis_top = error_top + error_h + 40, vis_h = d.visibility.empty() ? 0.0 : 110.0;
-  const double height = std::max(f.top + map_h + 30, (d.visibility.empty() ? error_top + error_h : vis_top + vis_h) + 24);
+  const double height = std::max(top + map_h + 30, (d.visibility.empty() ? error_top + error_h : vis_top + vis_h) + 24);
 
   std::ostringstream os;
   os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(width, 0) << "\" height=\"" << fmt(height, 0)
@@ -205,12 +154,11 @@ std::string renderReportSvg(const ReportData& d) {
     os << "<text x=\"20\" y=\"" << 44 + 14 * static_cast<int>(i) << "\" font-size=\"11\" fill=\"#333\">"
        << escapeXml(d.notes[i]) << "</text>\n";
   }
-  os << "<rect x=\"" << fmt(f.left) << "\" y=\"" << fmt(f.top) << "\" width=\"" << fmt(map_w) << "\" height=\""
-     << fmt(map_h) << "\" fill=\"#fbfbf7\" stroke=\"#999\"/>\n";
+  f.drawBackground(os);
   // True walls first: observed occupied cells lie on them and must stay visible.
-  drawGrid(os, d.true_walls, f, 2, "#3a3a3a");
-  drawGrid(os, d.observed, f, 1, "#dcefd9");
-  drawGrid(os, d.observed, f, 2, "#e39a6b");
+  f.drawGrid(os, d.true_walls, 2, "#3a3a3a");
+  f.drawGrid(os, d.observed, 1, "#dcefd9");
+  f.drawGrid(os, d.observed, 2, "#e39a6b");
   if (!d.frontier_cells.empty()) {
     os << "<g fill=\"#c000c0\">";
     for (const auto& p : d.frontier_cells) {
@@ -218,26 +166,17 @@ std::string renderReportSvg(const ReportData& d) {
     }
     os << "</g>\n";
   }
-  for (const auto& p : d.rrt_paths) drawPolyline(os, p, f, "#888888", 1.0, "stroke-dasharray=\"4 3\"");
-  for (const auto& p : d.smoothed_paths) drawPolyline(os, p, f, "#2ca02c", 1.2, "opacity=\"0.7\"");
-  for (const auto& p : d.planned) drawPolyline(os, p, f, "#ff9f1c", 1.2, "opacity=\"0.8\"");
-  drawPolyline(os, d.estimated, f, "#d62728", 1.5);
-  drawPolyline(os, d.flown, f, "#1f4e9c", 2.5);
-  os << "<circle cx=\"" << fmt(f.px(d.start.x())) << "\" cy=\"" << fmt(f.py(d.start.y()))
-     << "\" r=\"5\" fill=\"#1f4e9c\"/>\n";
-  os << "<circle cx=\"" << fmt(f.px(d.goal.x())) << "\" cy=\"" << fmt(f.py(d.goal.y())) << "\" r=\""
-     << fmt(std::max(d.goal_tolerance_m * f.scale, 4.0)) << "\" fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"2.5\"/>\n";
-  for (const auto& c : d.collisions) {
-    os << "<text x=\"" << fmt(f.px(c.x()) - 6) << "\" y=\"" << fmt(f.py(c.y()) + 6)
-       << "\" font-size=\"18\" fill=\"#d62728\" font-weight=\"bold\">×</text>\n";
-  }
-  // Scale bar: 5 m.
-  const double sb = 5.0 * f.scale;
-  os << "<line x1=\"" << fmt(f.left + 10) << "\" y1=\"" << fmt(f.top + map_h - 12) << "\" x2=\"" << fmt(f.left + 10 + sb)
-     << "\" y2=\"" << fmt(f.top + map_h - 12) << "\" stroke=\"black\" stroke-width=\"3\"/><text x=\""
-     << fmt(f.left + 12) << "\" y=\"" << fmt(f.top + map_h - 18) << "\" font-size=\"10\">5 m</text>\n";
-  drawLegend(os, side_left, f.top + 4);
-  drawTimings(os, d.tasks, side_left, f.top + 130, side_w);
+  for (const auto& p : d.rrt_paths) f.drawPolyline(os, p, "#888888", 1.0, "stroke-dasharray=\"4 3\"");
+  for (const auto& p : d.smoothed_paths) f.drawPolyline(os, p, "#2ca02c", 1.2, "opacity=\"0.7\"");
+  for (const auto& p : d.planned) f.drawPolyline(os, p, "#ff9f1c", 1.2, "opacity=\"0.8\"");
+  f.drawPolyline(os, d.estimated, "#d62728", 1.5);
+  f.drawPolyline(os, d.flown, "#1f4e9c", 2.5);
+  f.drawDot(os, d.start, 5, "#1f4e9c");
+  f.drawGoal(os, d.goal, d.goal_tolerance_m);
+  for (const auto& c : d.collisions) f.drawCross(os, c, "#d62728");
+  f.drawScaleBar(os);
+  drawLegend(os, side_left, top + 4);
+  drawTimings(os, d.tasks, side_left, top + 130, side_w);
   drawErrorPlot(os, d, side_left, error_top, side_w, error_h);
   if (!d.visibility.empty()) drawVisibilityPlot(os, d, side_left, vis_top, side_w, vis_h);
   os << "</svg>\n";

@@ -11,6 +11,7 @@
 #include "aerobat/apps/atomic_file.hpp"
 #include "aerobat/apps/json_text.hpp"
 #include "aerobat/apps/report_svg.hpp"
+#include "aerobat/apps/svg_map.hpp"
 #include "aerobat/core/config.hpp"
 #include "aerobat/core/rotation.hpp"
 #include "aerobat/core/stats.hpp"
@@ -106,14 +107,7 @@ ReportData reportData(const Mission& mission, const FlightLog& log, const RunSum
                   s.position_rmse_m, s.final_position_error_m, static_cast<unsigned long long>(s.divergences));
     d.notes.emplace_back(buf);
   }
-  const auto& w = *mission.world;
-  d.true_walls.width = w.width();
-  d.true_walls.height = w.height();
-  d.true_walls.resolution = w.resolution();
-  d.true_walls.origin_x = w.origin().x();
-  d.true_walls.origin_y = w.origin().y();
-  d.true_walls.cells.resize(w.occupancy().size());
-  for (std::size_t i = 0; i < w.occupancy().size(); ++i) d.true_walls.cells[i] = w.occupancy()[i] ? 2 : 0;
+  d.true_walls = wallGrid(*mission.world);
   for (const auto& t : log.truth) d.flown.emplace_back(t.x[0], t.x[1]);
   if (mission.estimator != core::EstimatorKind::kTruth) {
     for (const auto& e : log.estimates) d.estimated.emplace_back(e.x[0], e.x[1]);

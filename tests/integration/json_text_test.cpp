@@ -16,8 +16,9 @@ TEST(JsonText, NestedObjectsAndArraysKeepTheirKeyOrder) {
   j["success"] = true;
   j["tasks"]["sim"]["cycles"] = 10ULL;
   j["list"] = Json::array({1.5, 2, nullptr});
-  EXPECT_EQ(jsonText(j),
-            R"({"mission":"hallway","seed":3,"success":true,"tasks":{"sim":{"cycles":10}},"list":[1.5,2,null]})");
+  EXPECT_EQ(
+      jsonText(j),
+      R"({"mission":"hallway","seed":3,"success":true,"tasks":{"sim":{"cycles":10}},"list":[1.5,2,null]})");
 }
 
 TEST(JsonText, EscapesAndNonFinite) {
@@ -29,15 +30,20 @@ TEST(JsonText, EscapesAndNonFinite) {
   EXPECT_EQ(jsonText(j), R"({"s":"a\"b\\c\n\u0001","nan":null,"inf":null,"-inf":null})");
 }
 
-std::string quoted(const std::string& s) { return jsonText(Json(s)); }
+std::string quoted(const std::string& s) {
+  return jsonText(Json(s));
+}
 
 TEST(JsonText, InvalidUtf8BecomesReplacementCharactersAndValidUtf8StaysAsIs) {
   const std::string fffd = "\xEF\xBF\xBD";
-  EXPECT_EQ(quoted("a\xff" "b"), "\"a" + fffd + "b\"");
-  EXPECT_EQ(quoted("\xC3"), "\"" + fffd + "\"");                       // truncated sequence
-  EXPECT_EQ(quoted("\xC0\xAF"), "\"" + fffd + fffd + "\"");            // overlong '/'
+  EXPECT_EQ(quoted("a\xff"
+                   "b"),
+            "\"a" + fffd + "b\"");
+  EXPECT_EQ(quoted("\xC3"), "\"" + fffd + "\"");                        // truncated sequence
+  EXPECT_EQ(quoted("\xC0\xAF"), "\"" + fffd + fffd + "\"");             // overlong '/'
   EXPECT_EQ(quoted("\xED\xA0\x80"), "\"" + fffd + fffd + fffd + "\"");  // a surrogate
-  EXPECT_EQ(quoted("h\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x9B\xA9 \x7f"), "\"h\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x9B\xA9 \x7f\"");
+  EXPECT_EQ(quoted("h\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x9B\xA9 \x7f"),
+            "\"h\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x9B\xA9 \x7f\"");
   EXPECT_EQ(quoted(std::string("a\0b\x1f", 4)), R"("a\u0000b\u001f")");
   // The same substitution as the SVG and CSV writers' (text_escape.hpp).
   for (const char* bad : {"\xF0\x9F\x9B", "x\xE2\x28\xA1y", "\xF8\x88\x80\x80\x80", "\x80\x80", "ok\xC3"}) {

@@ -13,8 +13,8 @@ namespace aerobat::apps {
 /// A JSON value whose object keys keep their insertion order.
 using Json = nlohmann::ordered_json;
 
-/// `j` as JSON text, one line without spaces (or `indent` spaces a level): numbers as nlohmann writes them (integers as
-/// integers, doubles in the shortest form that reads back to the same double), non-finite
+/// `j` as JSON text, one line without spaces (or `indent` spaces a level): numbers as nlohmann writes them
+/// (integers as integers, doubles in the shortest form that reads back to the same double), non-finite
 /// doubles as null, and every ill-formed UTF-8 sequence in a string as U+FFFD (one per maximal
 /// subpart, RFC 8259 §8.1: a JSON text is UTF-8), so user text (a mission name, an event's
 /// detail) never makes a file unreadable.
