@@ -13,7 +13,7 @@ make_dds_sample_seeds, a C++ tool: they are Cyclone DDS's encoding.)
   variants of one world.
 
 It also writes the libFuzzer dictionaries cli.dict (commands and flags, from
-apps/src/cli.cpp) and mission.dict (every key a loader reads and every mode name, from the
+apps/src/cli.cpp: its kCommands table and the flags its define functions register) and mission.dict (every key a loader reads and every mode name, from the
 sources), which run_fuzzers.sh passes with -dict.
 
 Plain python3, no third-party modules:  python3 tests/fuzz/make_corpus.py
@@ -187,7 +187,16 @@ def dictionaries():
         keys.update(ENUM_NAME.findall(text))
     write_dict(os.path.join(HERE, "mission.dict"), [k + ":" for k in keys] + list(keys) + ["#--set", "=", "."])
     cli = open(os.path.join(ROOT, "apps", "src", "cli.cpp"), encoding="utf-8").read()
-    flags = re.findall(r'"(--?[a-z][a-z-=]*)"', cli) + re.findall(r'command == "([a-z]+)"', cli)
+    # Flags are string literals; commands are the first field of the rows of kCommands, and
+    # the words their usage lines put after the command (`worlds generate`).
+    table = cli[cli.index("kCommands[] = {"):]
+    table = table[:table.index("};")]
+    commands = re.findall(r'\{"([a-z]+)",', table)
+    words = re.findall(r'"([a-z]+(?: [a-z]+)*) ', table)
+    flags = re.findall(r'"(--?[a-z][a-z-=]*)"', cli) + re.findall(r'command == "([a-z]+)"', cli) + commands
+    flags += [w for line in words for w in line.split()]
+    # --flag=value, as CLI11 takes it (--print-wiring's value comes only that way).
+    flags += ["--print-wiring=", "--print-wiring=mermaid", "--print-wiring=text", "--out="]
     write_dict(os.path.join(HERE, "cli.dict"), flags + ["overrun:", "every=", "ms=", "realtime", "lockstep"])
 
 
