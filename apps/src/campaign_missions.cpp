@@ -14,6 +14,7 @@
 #include "aerobat/apps/campaign_backend.hpp"
 #include "aerobat/apps/campaign_command.hpp"
 #include "aerobat/apps/mission.hpp"
+#include "aerobat/apps/json_text.hpp"
 #include "aerobat/apps/run_outputs.hpp"
 #include "aerobat/core/config.hpp"
 
@@ -45,17 +46,6 @@ std::string joined(const std::vector<std::string>& v, const char* sep) {
 }
 
 }  // namespace
-
-std::pair<double, double> wilsonInterval(long k, long n) {
-  if (n <= 0) return {0.0, 1.0};
-  constexpr double z = 1.959963984540054;
-  const double nn = static_cast<double>(n);
-  const double p = static_cast<double>(k) / nn;
-  const double denom = 1.0 + z * z / nn;
-  const double centre = (p + z * z / (2.0 * nn)) / denom;
-  const double half = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
-}
 
 std::string missionsTableMarkdown(const CampaignArgs& args, const std::vector<CampaignMissionResult>& missions) {
   std::ostringstream os;
@@ -147,7 +137,6 @@ std::string missionsTableMarkdown(const CampaignArgs& args, const std::vector<Ca
 }
 
 std::string missionsTableJson(const CampaignArgs& args, const std::vector<CampaignMissionResult>& missions) {
-  using Json = nlohmann::ordered_json;
   Json j{{"runs", args.runs}, {"seed", args.seed}, {"sets", args.sets}, {"missions", Json::array()}};
   for (const auto& m : missions) {
     Json settings = Json::array();
@@ -177,7 +166,7 @@ std::string missionsTableJson(const CampaignArgs& args, const std::vector<Campai
     j["missions"].push_back(
         {{"mission", m.name}, {"file", m.file}, {"tags", m.tags}, {"folder", m.name}, {"settings", settings}});
   }
-  return j.dump(2) + "\n";
+  return jsonText(j, 2) + "\n";
 }
 
 int campaignOfMissions(const CampaignArgs& args, const std::filesystem::path& exe) {
