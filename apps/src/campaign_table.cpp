@@ -189,6 +189,16 @@ std::string campaignTableMarkdown(const CampaignArgs& args, const std::vector<Ca
           " | " + seedList(f.failed_seeds) + " | " + seedList(f.aborted_seeds) + " | " + fmt("%.1f", f.mean_visibility) +
           " | " + fmt("%.1f", f.mean_features_tracked) + " |\n";
   }
+  // Why each failed run failed (failure_triage.hpp), per setting.
+  std::string failures;
+  for (const auto& c : cells) {
+    for (const auto& r : c.runs) {
+      if (r.failure_class.empty()) continue;
+      failures += "| " + campaignCellLabel(c.cell) + " | " + std::to_string(r.seed) + " | " + r.failure_class + " | " +
+                  r.failure_detail + " |\n";
+    }
+  }
+  if (!failures.empty()) md += "\n## Failed runs\n\n| setting | seed | class | evidence |\n|---|---|---|---|\n" + failures;
   md += "\nFlown paths, one picture per setting (reached blue, collided red with × where, other outcomes grey):";
   for (const auto& c : cells) md += " [" + campaignCellLabel(c.cell) + "](" + cellFolderName(c.cell) + ".paths.svg)";
   md += "\n";
@@ -236,6 +246,10 @@ std::string campaignTableJson(const CampaignArgs& args, const std::vector<Campai
     cell["run_results"] = Json::array();
     for (const auto& r : c.runs) {
       Json run{{"seed", r.seed}, {"completed", r.completed}, {"aborted", r.aborted}};
+      if (!r.failure_class.empty()) {
+        run["failure_class"] = r.failure_class;
+        run["failure_detail"] = r.failure_detail;
+      }
       if (!r.completed) {
         run["failure"] = r.failure;
       } else {

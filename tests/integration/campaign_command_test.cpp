@@ -125,6 +125,9 @@ TEST(CampaignCommand, RunsEveryCellAsChildProcessesAndTabulatesThem) {
   const std::string md = readFile(out / "table.md");
   EXPECT_NE(md.find("| planner.time_horizon_s | successes / runs |"), std::string::npos) << md;
   EXPECT_NE(md.find("| 1.0 | 0/2 |"), std::string::npos) << md;
+  // Every failed run is triaged: two seconds end on the time limit.
+  EXPECT_NE(md.find("| planner.time_horizon_s=1.0 | 5 | timeout |"), std::string::npos) << md;
+  EXPECT_EQ(j["cells"][0]["run_results"][0]["failure_class"].as<std::string>(), "timeout");
   EXPECT_NE(r.out.find("[   4/4]"), std::string::npos) << r.out;  // one progress line per run
 }
 
