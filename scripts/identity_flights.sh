@@ -127,8 +127,9 @@ case "${1:-}" in
         echo "DIFFERS: $name/events.jsonl (as JSON, without exec_ms)"
         differ=1
       fi
-      if ! json_equal "$a" "$name/run.json" "$b"; then
-        echo "DIFFERS: $name/run.json (as JSON)"
+      # run.json's world is an absolute path: it names the checkout the set was flown from.
+      if ! json_equal "$a" "$name/run.json" "$b" --skip world; then
+        echo "DIFFERS: $name/run.json (as JSON, without the world's absolute path)"
         differ=1
       fi
       skips=()
