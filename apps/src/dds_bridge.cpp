@@ -49,7 +49,8 @@ DdsBridge::DdsBridge(const Mission& mission)
       map_(participant_, TopicId::kMap, dds::writerQos(TopicId::kMap)),
       frontiers_(participant_, TopicId::kFrontiers, dds::writerQos(TopicId::kFrontiers)),
       task_stats_(participant_, TopicId::kTaskStats, dds::writerQos(TopicId::kTaskStats)),
-      events_(participant_, TopicId::kEvents, dds::writerQos(TopicId::kEvents)) {}
+      events_(participant_, TopicId::kEvents, dds::writerQos(TopicId::kEvents)),
+      camera_(participant_, TopicId::kCamera, dds::writerQos(TopicId::kCamera)) {}
 
 std::string DdsBridge::describe() const {
   std::ostringstream os;
@@ -111,6 +112,11 @@ void DdsBridge::publishPlan(const PlanRecord& p) {
     std::copy(p.trajectory.u[k].data(), p.trajectory.u[k].data() + 4, knots_[k].u);
   }
   pointAt(m.knots, knots_);
+  smoothed_.resize(p.smoothed_path.size());
+  for (std::size_t i = 0; i < smoothed_.size(); ++i) {
+    smoothed_[i] = {p.smoothed_path[i].x(), p.smoothed_path[i].y(), p.smoothed_path[i].z()};
+  }
+  pointAt(m.smoothed_path, smoothed_);
   put(trajectory_, m);
 }
 
@@ -190,6 +196,24 @@ void DdsBridge::publishEvent(const core::Event& e) {
   m.value = e.value;
   copyText(m.detail, e.detailText());
   put(events_, m);
+}
+
+void DdsBridge::publishImage(const core::StereoFrame& frame) {
+  const core::ImageU8& img = frame.left;
+  aerobat_msg_Image m{};
+  m.header = header(TopicId::kCamera, frame.header.t_sample_ns);
+  m.width = img.width;
+  m.height = img.height;
+  copyText(m.encoding, "mono8");
+  m.fx = frame.fx;
+  m.fy = frame.fy;
+  m.cx = frame.cx;
+  m.cy = frame.cy;
+  // The writer only reads the buffer.
+  m.data._buffer = const_cast<std::uint8_t*>(img.data());
+  m.data._length = m.data._maximum = static_cast<std::uint32_t>(img.pixels.size());
+  m.data._release = false;
+  put(camera_, m);
 }
 
 }  // namespace aerobat::apps

@@ -163,6 +163,8 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   }
   m.dds.task_stats_hz = dds.getNumber("task_stats_hz", 2.0, 0.1, 100.0);
   m.dds.map_hz = dds.getNumber("map_hz", 1.0, 0.1, 100.0);
+  m.dds.camera = dds.get<bool>("camera", false);
+  m.dds.camera_hz = dds.getNumber("camera_hz", 10.0, 0.1, 10.0);
   const ConfigNode flight_log = root.child("flight_log");
   m.flight_log.mcap = flight_log.get<bool>("mcap", true);
   m.flight_log.compression = flight_log.getEnum("compression", "zstd", {"zstd", "lz4", "none"});

@@ -12,10 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "aerobat/apps/dds_subscriber.hpp"
 #include "aerobat/apps/monitor_view.hpp"
 #include "aerobat/core/config.hpp"
-#include "aerobat/dds/participant.hpp"
-#include "aerobat/dds/reader.hpp"
 #include "aerobat/dds/topics.hpp"
 
 namespace aerobat::apps {
@@ -27,40 +26,13 @@ std::atomic<bool> g_monitor_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free);
 extern "C" void onMonitorSignal(int) { g_monitor_stop.store(true); }
 
-/// One topic's reader and its deadline watcher.
-template <typename T>
-struct Sub {
-  Sub(const dds::Participant& p, TopicId topic) : id(topic), reader(p, topic, dds::readerQos(topic)) {}
-  TopicId id;
-  dds::Reader<T> reader;
-  /// State topics: a second reader requesting the deadline the writer offers (known once a
-  /// writer matched), whose requested-deadline-missed status the table shows.
-  std::unique_ptr<dds::Reader<T>> watch;
-  core::TimeNs deadline_ns = 0;
-};
-
 /// The readers of every topic; what they receive goes to a MonitorView.
 class Monitor {
  public:
   /// Listens on `interface_name`: `lo` by default, like every shipped mission (DESIGN.md §6).
   /// `trace`, when not null, receives one CSV row per sample (see --trace); not owned.
   Monitor(int domain, const std::string& interface_name, std::FILE* trace)
-      : trace_(trace),
-        participant_(domain, interface_name),
-        truth_(participant_, TopicId::kTruth),
-        estimate_(participant_, TopicId::kEstimate),
-        control_(participant_, TopicId::kControl),
-        trajectory_(participant_, TopicId::kTrajectory),
-        map_(participant_, TopicId::kMap),
-        frontiers_(participant_, TopicId::kFrontiers),
-        task_stats_(participant_, TopicId::kTaskStats),
-        events_(participant_, TopicId::kEvents),
-        waitset_(dds::check(dds_create_waitset(participant_.handle()), "dds_create_waitset")) {
-    forEach([&](auto& s) {
-      dds::check(dds_set_status_mask(s.reader.handle(), DDS_DATA_AVAILABLE_STATUS), "dds_set_status_mask");
-      dds::check(dds_waitset_attach(waitset_.get(), s.reader.handle(), 0), "dds_waitset_attach");
-    });
-  }
+      : trace_(trace), sub_(domain, interface_name) {}
 
   /// Receive until CLOCK_MONOTONIC `until_ns` or a stop request.
   void pollUntil(core::TimeNs until_ns) {
@@ -68,7 +40,7 @@ class Monitor {
       const core::TimeNs now = dds::monotonicNowNs();
       if (now >= until_ns) break;
       const dds_duration_t wait = std::min<core::TimeNs>(until_ns - now, 200 * core::kNsPerMs);
-      (void)dds_waitset_wait(waitset_.get(), nullptr, 0, wait);
+      sub_.wait(wait);
       takeAll();
       updateWatchers();  // cheap once every state topic has its watcher
     }
@@ -81,7 +53,7 @@ class Monitor {
   void printTable(int domain, double elapsed_s, double window_s, bool whole_run) {
     if (isatty(STDOUT_FILENO)) std::printf("\033[H\033[2J");
     showWatches();
-    view_.printTable(stdout, domain, participant_.interfaceName(), elapsed_s, window_s, whole_run);
+    view_.printTable(stdout, domain, sub_.participant().interfaceName(), elapsed_s, window_s, whole_run);
   }
   [[nodiscard]] std::string json(const char* type, double elapsed_s, double window_s, bool whole_run) {
     showWatches();
@@ -93,32 +65,19 @@ class Monitor {
  private:
   template <typename F>
   void forEach(F&& f) {
-    f(truth_);
-    f(estimate_);
-    f(control_);
-    f(trajectory_);
-    f(map_);
-    f(frontiers_);
-    f(task_stats_);
-    f(events_);
+    sub_.forEach(std::forward<F>(f));
   }
 
-  template <typename T>
-  void take(Sub<T>& s) {
-    (void)s.reader.takeEach([&](const T& m, const dds_sample_info_t&) {
-      const core::TimeNs t_recv = dds::monotonicNowNs();
+  void takeAll() {
+    sub_.takeAll([&](TopicId id, const auto& m, core::TimeNs t_recv) {
       if (trace_ != nullptr) {
-        const std::string_view name = dds::topicName(s.id);
+        const std::string_view name = dds::topicName(id);
         std::fprintf(trace_, "%.*s,%llu,%lld,%lld,%lld\n", static_cast<int>(name.size()), name.data(),
                      static_cast<unsigned long long>(m.header.seq), static_cast<long long>(m.header.t_sample),
                      static_cast<long long>(m.header.t_publish), static_cast<long long>(t_recv));
       }
-      view_.onSample(s.id, m, t_recv);
+      view_.onSample(id, m, t_recv);
     });
-  }
-
-  void takeAll() {
-    forEach([&](auto& s) { take(s); });
   }
 
   /// Create the deadline watchers of the state topics once their writer's deadline is known.
@@ -128,7 +87,7 @@ class Monitor {
       s.deadline_ns = s.reader.offeredDeadlineNs();
       if (s.deadline_ns > 0) {
         using T = std::remove_cvref_t<decltype(s.reader)>;
-        s.watch = std::make_unique<T>(participant_, s.id, dds::readerQos(s.id, 1, s.deadline_ns));
+        s.watch = std::make_unique<T>(sub_.participant(), s.id, dds::readerQos(s.id, 1, s.deadline_ns));
       }
     });
   }
@@ -141,19 +100,11 @@ class Monitor {
   }
 
   std::FILE* trace_ = nullptr;
-  dds::Participant participant_;
   /// When the readers were created: samples published before it reached this monitor as
   /// history (transient-local) and are no latency (see TopicMeter).
   core::TimeNs t_join_ns_ = dds::monotonicNowNs();
+  DdsSubscriber sub_;
   MonitorView view_{t_join_ns_};
-  Sub<aerobat_msg_VehicleState> truth_, estimate_;
-  Sub<aerobat_msg_ControlInput> control_;
-  Sub<aerobat_msg_Trajectory> trajectory_;
-  Sub<aerobat_msg_OccupancyGrid2D> map_;
-  Sub<aerobat_msg_Frontiers> frontiers_;
-  Sub<aerobat_msg_TaskStats> task_stats_;
-  Sub<aerobat_msg_Event> events_;
-  dds::Entity waitset_;
 };
 
 }  // namespace

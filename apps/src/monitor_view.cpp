@@ -34,6 +34,7 @@ void MonitorView::onSample(TopicId id, const aerobat_msg_Trajectory& m, core::Ti
   last_plan_seq_ = m.plan_seq;
   last_plan_feasible_ = m.feasible;
   last_plan_knots_ = m.knots._length;
+  last_plan_smoothed_ = m.smoothed_path._length;
   if (!m.feasible) ++infeasible_plans_;
 }
 
@@ -61,6 +62,12 @@ void MonitorView::onSample(TopicId id, const aerobat_msg_Event& m, core::TimeNs 
   ++event_counts_[e.kind + ":" + e.task];
   latest_events_.push_back(std::move(e));
   if (latest_events_.size() > kLatestEvents) latest_events_.pop_front();
+}
+
+void MonitorView::onSample(TopicId id, const aerobat_msg_Image& m, core::TimeNs t_recv_ns) {
+  count(id, m.header, t_recv_ns);
+  image_w_ = m.width;
+  image_h_ = m.height;
 }
 
 void MonitorView::setDeadlineWatch(TopicId id, core::TimeNs deadline_ns, std::uint32_t missed) noexcept {
@@ -127,13 +134,14 @@ void MonitorView::printTable(std::FILE* out, int domain, const std::string& inte
                  s.x[2], speedOf(s), s.goal_distance_m);
   }
   if (meter(TopicId::kTrajectory).received() > 0) {
-    std::fprintf(out, "plan %llu: %s, %u knots; %llu infeasible so far\n", static_cast<unsigned long long>(last_plan_seq_),
-                 last_plan_feasible_ ? "feasible" : "infeasible", last_plan_knots_,
-                 static_cast<unsigned long long>(infeasible_plans_));
+    std::fprintf(out, "plan %llu: %s, %u knots, %u smoothed-path points; %llu infeasible so far\n",
+                 static_cast<unsigned long long>(last_plan_seq_), last_plan_feasible_ ? "feasible" : "infeasible",
+                 last_plan_knots_, last_plan_smoothed_, static_cast<unsigned long long>(infeasible_plans_));
   }
   if (meter(TopicId::kMap).received() > 0) {
     std::fprintf(out, "map %dx%d cells at %.2f m; %u frontiers\n", map_w_, map_h_, map_res_, frontier_groups_);
   }
+  if (meter(TopicId::kCamera).received() > 0) std::fprintf(out, "camera %dx%d mono8\n", image_w_, image_h_);
   std::fflush(out);
 }
 

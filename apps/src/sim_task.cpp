@@ -134,6 +134,7 @@ void SimTask::commit(core::TimeNs t_visible_ns) {
   auto send = [this](const FramePtr& f) {
     if (ports_.frames_to_mapping.connected()) (void)ports_.frames_to_mapping.tryPush(f);
     if (ports_.frames_to_estimation.connected()) (void)ports_.frames_to_estimation.tryPush(f);
+    if (ports_.camera.connected()) ports_.camera.write(f);
   };
   for (const FramePtr& f : late_frames_) send(f);  // sampled earlier: they go first
   late_frames_.clear();

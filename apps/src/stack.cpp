@@ -124,6 +124,7 @@ TelemetryTask::Options telemetryOptions(const Mission& m, bool quiet) {
   return {.goal_W = m.goal.position_W,
           .task_stats_hz = m.dds.task_stats_hz,
           .map_hz = m.dds.map_hz,
+          .camera_hz = m.dds.camera_hz,
           .reserve_samples = static_cast<std::size_t>(m.time_limit_s * m.task("sim").rateHz()) + 16,
           .quiet = quiet};
 }
@@ -146,6 +147,8 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
   const bool features = m.nmpc.transcription.visibility.enabled ||
                           (env.record_problems && (ukf || !m.world->landmarks().empty()));
   const bool landmarks = features && !ukf;
+  // aerobat/camera/left: only frames rendered for a consumer anyway, only when DDS runs.
+  const bool camera = m.dds.camera && env.dds != nullptr && (ukf || stereo_map);
   using FrameWriter = middleware::QueueWriter<FramePtr, 8>;
   using FrameReader = middleware::QueueReader<FramePtr, 8>;
   using ScanWriter = middleware::QueueWriter<core::LidarScan, 64>;
@@ -166,6 +169,7 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
           .frames_to_estimation = ukf ? w.writer(ch.frames_to_estimation, "sim") : FrameWriter{},
           .frames_to_mapping = stereo_map ? w.writer(ch.frames_to_mapping, "sim") : FrameWriter{},
           .landmarks = landmarks ? w.writer(ch.landmarks, "sim") : LandmarksWriter{},
+          .camera = camera ? w.writer(ch.camera_to_telemetry, "sim") : middleware::MailboxWriter<FramePtr>{},
           .events = w.writer(ch.sim_events, "sim"),
       },
       std::move(env.request_stop));
@@ -232,6 +236,7 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
           .command_log = w.reader(ch.command_log, "telemetry"),
           .plan_log = w.reader(ch.plan_log, "telemetry"),
           .map = w.reader(ch.map_to_telemetry, "telemetry"),
+          .camera = camera ? w.reader(ch.camera_to_telemetry, "telemetry") : middleware::MailboxReader<FramePtr>{},
           .sim_events = w.reader(ch.sim_events, "telemetry"),
           .estimation_events = w.reader(ch.estimation_events, "telemetry"),
           .planning_events = w.reader(ch.planning_events, "telemetry"),

@@ -13,6 +13,7 @@ TelemetryTask::TelemetryTask(const middleware::TaskConfig& config, const Options
       dds_(std::move(dds)),
       stats_period_ns_(core::periodFromRateHz(options.task_stats_hz)),
       map_period_ns_(core::periodFromRateHz(options.map_hz)),
+      camera_period_ns_(core::periodFromRateHz(options.camera_hz)),
       recorder_(recorder) {
   log_.truth.reserve(options.reserve_samples);
   log_.estimates.reserve(options.reserve_samples);
@@ -99,6 +100,11 @@ void TelemetryTask::publish(const Marks& from, core::TimeNs t_run_ns, bool force
     dds_->publishFrontiers(*log_.map, p_W);
     published_map_ = log_.map;
     next_map_ns_ = t_run_ns + map_period_ns_;
+  }
+  FramePtr frame;
+  if (ports_.camera.connected() && t_run_ns >= next_camera_ns_ && ports_.camera.tryRead(frame) && frame) {
+    dds_->publishImage(*frame);
+    next_camera_ns_ = t_run_ns + camera_period_ns_;
   }
   if (force || t_run_ns >= next_stats_ns_) {
     dds_->publishTaskStats(executor_.snapshots(), t_run_ns);

@@ -41,6 +41,7 @@ class SampleCodec {
     learnType<aerobat_msg_Frontiers>(dds::TopicId::kFrontiers);
     learnType<aerobat_msg_TaskStats>(dds::TopicId::kTaskStats);
     learnType<aerobat_msg_Event>(dds::TopicId::kEvents);
+    learnType<aerobat_msg_Image>(dds::TopicId::kCamera);
   }
 
   /// The payload a writer of topic `id` sends for `sample`.

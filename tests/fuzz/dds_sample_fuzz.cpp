@@ -1,6 +1,6 @@
 // Fuzz target: a DDS sample as `aerobat monitor` receives it. The input's first byte picks the
-// topic (its value modulo 8, in dds::kAllTopics order: truth, estimate, control, trajectory,
-// map, frontiers, task_stats, events); the rest is the serialized payload a writer would send
+// topic (its value modulo 9, in dds::kAllTopics order: truth, estimate, control, trajectory,
+// map, frontiers, task_stats, events, camera); the rest is the serialized payload a writer would send
 // (CDR with its 4-byte encapsulation header). The payload is decoded by Cyclone DDS's own
 // deserializer for the topic's type, as a reader does (SampleCodec), and the sample goes to
 // the monitor's MonitorView, which then renders its table and JSON. Refused bytes are fine (a
@@ -33,7 +33,10 @@ void requireConsistent(const Seq& seq) {
 
 void check(const aerobat_msg_VehicleState&) {}
 void check(const aerobat_msg_ControlInput&) {}
-void check(const aerobat_msg_Trajectory& m) { requireConsistent(m.knots); }
+void check(const aerobat_msg_Trajectory& m) {
+  requireConsistent(m.knots);
+  requireConsistent(m.smoothed_path);
+}
 void check(const aerobat_msg_OccupancyGrid2D& m) { requireConsistent(m.cells); }
 void check(const aerobat_msg_Frontiers& m) {
   requireConsistent(m.groups);
@@ -47,6 +50,10 @@ void check(const aerobat_msg_Event& m) {
   requireTerminated(m.kind);
   requireTerminated(m.task);
   requireTerminated(m.detail);
+}
+void check(const aerobat_msg_Image& m) {
+  requireTerminated(m.encoding);
+  requireConsistent(m.data);
 }
 
 const aerobat::fuzz::SampleCodec& codec() {
@@ -87,6 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case TopicId::kFrontiers: receive<aerobat_msg_Frontiers>(TopicId::kFrontiers, payload); break;
     case TopicId::kTaskStats: receive<aerobat_msg_TaskStats>(TopicId::kTaskStats, payload); break;
     case TopicId::kEvents: receive<aerobat_msg_Event>(TopicId::kEvents, payload); break;
+    case TopicId::kCamera: receive<aerobat_msg_Image>(TopicId::kCamera, payload); break;
   }
   return 0;
 }

@@ -63,10 +63,14 @@ inline std::vector<std::pair<std::string, std::string>> ddsSampleSeeds(const Sam
   plan.cycle_ms = 9.8;
   plan.knots._length = plan.knots._maximum = 3;
   plan.knots._buffer = knots;
+  aerobat_msg_Point3 smoothed[4] = {{9.0, 4.0, 1.5}, {10.0, 4.1, 1.5}, {11.0, 4.3, 1.6}, {12.0, 4.6, 1.6}};
+  plan.smoothed_path._length = plan.smoothed_path._maximum = 4;
+  plan.smoothed_path._buffer = smoothed;
   add("trajectory.bin", TopicId::kTrajectory, plan);
   aerobat_msg_Trajectory infeasible = plan;
   infeasible.feasible = false;
   infeasible.knots = {};
+  infeasible.smoothed_path = {};
   add("trajectory_infeasible.bin", TopicId::kTrajectory, infeasible);
 
   std::uint8_t cells[8 * 6];
@@ -136,6 +140,20 @@ inline std::vector<std::pair<std::string, std::string>> ddsSampleSeeds(const Sam
   copy(goal.task, sizeof goal.task, "sim");
   copy(goal.detail, sizeof goal.detail, "reached the goal \xc3\xa0 0.31 m");  // UTF-8 in the detail
   add("event_goal.bin", TopicId::kEvents, goal);
+
+  std::uint8_t pixels[8 * 6];
+  for (int i = 0; i < 8 * 6; ++i) pixels[i] = static_cast<std::uint8_t>(i * 5);
+  aerobat_msg_Image image{};
+  image.header = header;
+  image.width = 8;
+  image.height = 6;
+  copy(image.encoding, sizeof image.encoding, "mono8");
+  image.fx = image.fy = 4.0;
+  image.cx = 3.5;
+  image.cy = 2.5;
+  image.data._length = image.data._maximum = 8 * 6;
+  image.data._buffer = pixels;
+  add("camera.bin", TopicId::kCamera, image);
   return seeds;
 }
 

@@ -14,6 +14,7 @@ std::string_view topicName(TopicId id) noexcept {
     case TopicId::kFrontiers: return "aerobat/frontiers";
     case TopicId::kTaskStats: return "aerobat/task_stats";
     case TopicId::kEvents: return "aerobat/events";
+    case TopicId::kCamera: return "aerobat/camera/left";
   }
   return "aerobat/unknown";
 }
@@ -21,7 +22,7 @@ std::string_view topicName(TopicId id) noexcept {
 namespace {
 
 bool isReliable(TopicId id) noexcept {
-  return !(id == TopicId::kTruth || id == TopicId::kEstimate || id == TopicId::kControl);
+  return !(id == TopicId::kTruth || id == TopicId::kEstimate || id == TopicId::kControl || id == TopicId::kCamera);
 }
 
 void setCommon(const Qos& q, TopicId id, core::TimeNs deadline_ns) {

@@ -56,6 +56,8 @@ struct Channels {
   QueueChannel<CommandMsg, 4096> command_log{{"command_log", "CommandMsg"}};
   QueueChannel<PlanPtr, 256> plan_log{{"plan_log", "PlanRecord"}};
   MailboxChannel<MapPtr> map_to_telemetry{{"map_to_telemetry", "MapSnapshot"}};
+  /// The newest stereo frame, for aerobat/camera/left (dds.camera: true).
+  MailboxChannel<FramePtr> camera_to_telemetry{{"camera_to_telemetry", "StereoFrame"}};
   EventChannel sim_events{{"sim_events", "Event"}};
   EventChannel estimation_events{{"estimation_events", "Event"}};
   EventChannel planning_events{{"planning_events", "Event"}};

@@ -23,6 +23,7 @@
 #include "aerobat/apps/messages.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/core/event.hpp"
+#include "aerobat/core/sensor_data.hpp"
 #include "aerobat/dds/participant.hpp"
 #include "aerobat/dds/topics.hpp"
 #include "aerobat/dds/writer.hpp"
@@ -53,6 +54,8 @@ class DdsBridge {
   void publishFrontiers(const mapping::MapSnapshot& map, const Eigen::Vector2d& p_vehicle_W);
   void publishTaskStats(const std::vector<middleware::TaskStatsSnapshot>& tasks, core::TimeNs t_run_ns);
   void publishEvent(const core::Event& e);
+  /// The frame's left image on aerobat/camera/left (mono8).
+  void publishImage(const core::StereoFrame& frame);
 
   /// Writes done / refused so far, over all topics.
   [[nodiscard]] std::uint64_t writes() const noexcept { return writes_; }
@@ -78,12 +81,14 @@ class DdsBridge {
   dds::Writer<aerobat_msg_Frontiers> frontiers_;
   dds::Writer<aerobat_msg_TaskStats> task_stats_;
   dds::Writer<aerobat_msg_Event> events_;
+  dds::Writer<aerobat_msg_Image> camera_;
   core::TimeNs epoch_ns_ = 0;
   std::array<std::uint64_t, dds::kAllTopics.size()> seq_{};
   std::uint64_t writes_ = 0;
   std::uint64_t failures_ = 0;
   // Scratch reused between writes (the sequences point into them).
   std::vector<aerobat_msg_Knot> knots_;
+  std::vector<aerobat_msg_Point3> smoothed_;
   std::vector<aerobat_msg_TaskStat> stats_;
   std::vector<aerobat_msg_Frontier> groups_;
   std::vector<std::vector<aerobat_msg_GridCell>> group_cells_;

@@ -52,6 +52,10 @@ struct DdsOptions {
   std::string interface = "lo";  ///< network interface Cyclone DDS uses (DESIGN.md §6)
   double task_stats_hz = 2.0;     ///< rate of aerobat/task_stats (DESIGN.md §6: 2 Hz)
   double map_hz = 1.0;            ///< aerobat/map and aerobat/frontiers: on change and at least this often
+  /// aerobat/camera/left: the left camera's image, when the flight renders frames (sensor:
+  /// stereo with map: observed, or estimator: ukf); off by default (77 kB per 320x240 frame).
+  bool camera = false;
+  double camera_hz = 10.0;        ///< aerobat/camera/left at most this often (up to 10 Hz)
 };
 
 /// flight_log: what `run --out DIR` writes besides the CSV/JSONL files.

@@ -39,6 +39,7 @@ class MonitorView {
   void onSample(dds::TopicId id, const aerobat_msg_Frontiers& m, core::TimeNs t_recv_ns);
   void onSample(dds::TopicId id, const aerobat_msg_TaskStats& m, core::TimeNs t_recv_ns);
   void onSample(dds::TopicId id, const aerobat_msg_Event& m, core::TimeNs t_recv_ns);
+  void onSample(dds::TopicId id, const aerobat_msg_Image& m, core::TimeNs t_recv_ns);
 
   /// A state topic's deadline watcher: the deadline its writer offers and the
   /// requested-deadline misses so far (shown from the first call on).
@@ -78,7 +79,8 @@ class MonitorView {
   aerobat_msg_ControlInput last_control_{};
   std::uint64_t last_plan_seq_ = 0, infeasible_plans_ = 0;
   bool last_plan_feasible_ = false;
-  std::uint32_t last_plan_knots_ = 0, frontier_groups_ = 0;
+  std::uint32_t last_plan_knots_ = 0, last_plan_smoothed_ = 0, frontier_groups_ = 0;
+  int image_w_ = 0, image_h_ = 0;
   int map_w_ = 0, map_h_ = 0;
   double map_res_ = 0.0;
   std::vector<aerobat_msg_TaskStat> tasks_;

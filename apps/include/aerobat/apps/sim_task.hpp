@@ -58,6 +58,9 @@ class SimTask final : public middleware::Task {
     middleware::QueueWriter<FramePtr, 8> frames_to_mapping;
     /// The landmark camera at the camera rate (the visibility cost's features without S-UKF-LG).
     middleware::QueueWriter<FeatureFramePtr, 8> landmarks;
+    /// The newest frame sent, for aerobat/camera/left (dds.camera: true); connected only when
+    /// frames are rendered for a consumer anyway, so it never makes the sim render.
+    middleware::MailboxWriter<FramePtr> camera;
     EventWriter events;
   };
 

@@ -7,7 +7,8 @@
 /// bursts of one telemetry period), every event as it arrives (deadline misses and
 /// overruns from the DeadlineMonitor, infeasible plans, collision, goal, ...), task
 /// statistics at dds.task_stats_hz and the map with its frontiers whenever a new snapshot
-/// arrives and at least at dds.map_hz. It is the only task that does I/O or calls DDS. Each
+/// arrives and at least at dds.map_hz, and (dds.camera: true) the newest left image at most at
+/// dds.camera_hz. It is the only task that does I/O or calls DDS. Each
 /// cycle it hands what it drained to the flight recorder (when the run has one), whose own
 /// thread writes it: the records, every new map snapshot and the task statistics at
 /// dds.task_stats_hz. Everything it collected is read by the run command after run() returns.
@@ -45,6 +46,7 @@ class TelemetryTask final : public middleware::Task {
     Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  ///< for the progress line
     double task_stats_hz = 2.0;                        ///< aerobat/task_stats rate
     double map_hz = 1.0;                               ///< aerobat/map and frontiers, at least
+    double camera_hz = 10.0;                           ///< aerobat/camera/left, at most
     std::size_t reserve_samples = 0;                   ///< log capacity reserved up front
     bool quiet = false;                                ///< no progress line
   };
@@ -54,6 +56,8 @@ class TelemetryTask final : public middleware::Task {
     middleware::QueueReader<CommandMsg, 4096> command_log;
     middleware::QueueReader<PlanPtr, 256> plan_log;
     middleware::MailboxReader<MapPtr> map;
+    /// The newest stereo frame (connected with dds.camera: true and DDS on).
+    middleware::MailboxReader<FramePtr> camera;
     EventReader sim_events, estimation_events, planning_events, control_events;
     middleware::QueueReader<core::Event, middleware::DeadlineMonitor::kEventCapacity> monitor_events;
   };
@@ -97,8 +101,8 @@ class TelemetryTask final : public middleware::Task {
   FlightLog log_;
   std::chrono::steady_clock::time_point next_print_;
   std::unique_ptr<DdsBridge> dds_;
-  core::TimeNs stats_period_ns_, map_period_ns_;
-  core::TimeNs next_stats_ns_ = 0, next_map_ns_ = 0, last_release_ns_ = 0;
+  core::TimeNs stats_period_ns_, map_period_ns_, camera_period_ns_;
+  core::TimeNs next_stats_ns_ = 0, next_map_ns_ = 0, next_camera_ns_ = 0, last_release_ns_ = 0;
   FlightRecorder* recorder_;
   Marks recorded_;      ///< what the recorder has had
   RecordBatch batch_;   ///< reused for each hand-over

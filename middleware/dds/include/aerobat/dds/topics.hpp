@@ -13,6 +13,7 @@
 /// | aerobat/frontiers      | Frontiers       | reliable, keep last 1                             |
 /// | aerobat/task_stats     | TaskStats       | reliable, keep last 1 (published at 2 Hz)         |
 /// | aerobat/events         | Event           | reliable, keep all                                |
+/// | aerobat/camera/left    | Image           | best effort, keep last 1 (dds.camera: true)       |
 ///
 /// Deadline on the state topics = 2 periods of the rate the samples reach the wire (the
 /// caller computes it; see DdsBridge). Readers made by readerQos() are compatible with these
@@ -30,11 +31,14 @@
 
 namespace aerobat::dds {
 
-enum class TopicId : std::uint8_t { kTruth, kEstimate, kControl, kTrajectory, kMap, kFrontiers, kTaskStats, kEvents };
+/// New topics are appended (the fuzz corpus picks a topic by its index in kAllTopics).
+enum class TopicId : std::uint8_t {
+  kTruth, kEstimate, kControl, kTrajectory, kMap, kFrontiers, kTaskStats, kEvents, kCamera
+};
 
-inline constexpr std::array<TopicId, 8> kAllTopics = {TopicId::kTruth,     TopicId::kEstimate,  TopicId::kControl,
-                                                      TopicId::kTrajectory, TopicId::kMap,      TopicId::kFrontiers,
-                                                      TopicId::kTaskStats, TopicId::kEvents};
+inline constexpr std::array<TopicId, 9> kAllTopics = {
+    TopicId::kTruth,     TopicId::kEstimate,  TopicId::kControl, TopicId::kTrajectory, TopicId::kMap,
+    TopicId::kFrontiers, TopicId::kTaskStats, TopicId::kEvents,  TopicId::kCamera};
 
 /// The DDS topic name, e.g. "aerobat/state/truth".
 [[nodiscard]] std::string_view topicName(TopicId id) noexcept;
@@ -74,6 +78,7 @@ template <> struct TopicType<TopicId::kMap> { using type = aerobat_msg_Occupancy
 template <> struct TopicType<TopicId::kFrontiers> { using type = aerobat_msg_Frontiers; };
 template <> struct TopicType<TopicId::kTaskStats> { using type = aerobat_msg_TaskStats; };
 template <> struct TopicType<TopicId::kEvents> { using type = aerobat_msg_Event; };
+template <> struct TopicType<TopicId::kCamera> { using type = aerobat_msg_Image; };
 template <TopicId Id> using TopicType_t = typename TopicType<Id>::type;
 
 /// The idlc descriptor of each IDL type.
@@ -85,6 +90,7 @@ template <> inline const dds_topic_descriptor_t& descriptorOf<aerobat_msg_Occupa
 template <> inline const dds_topic_descriptor_t& descriptorOf<aerobat_msg_Frontiers>() { return aerobat_msg_Frontiers_desc; }
 template <> inline const dds_topic_descriptor_t& descriptorOf<aerobat_msg_TaskStats>() { return aerobat_msg_TaskStats_desc; }
 template <> inline const dds_topic_descriptor_t& descriptorOf<aerobat_msg_Event>() { return aerobat_msg_Event_desc; }
+template <> inline const dds_topic_descriptor_t& descriptorOf<aerobat_msg_Image>() { return aerobat_msg_Image_desc; }
 
 /// CLOCK_MONOTONIC now, ns: the clock of every t_sample/t_publish on the wire.
 [[nodiscard]] core::TimeNs monotonicNowNs() noexcept;
