@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "aerobat/core/rotation.hpp"
+#include "aerobat/model/camera_rig.hpp"
 
 namespace aerobat::apps::foxglove {
 
@@ -292,6 +293,15 @@ std::string cameraTransform(core::TimeNs t_ns, const Eigen::Vector3d& p_B) {
   R_CtoB.col(1) = -Eigen::Vector3d::UnitZ();
   R_CtoB.col(2) = Eigen::Vector3d::UnitX();
   return frameTransform(t_ns, kBodyFrame, kCameraFrame, p_B, Eigen::Quaterniond(R_CtoB));
+}
+
+std::string gimbalCameraTransform(core::TimeNs t_ns, const core::StateVector& x) {
+  const Eigen::Matrix3d R_BtoW = core::eulerToRotation<double>(Eigen::Vector3d(x.segment<3>(core::sx::kEuler)));
+  const model::CameraPose left = model::StereoRig::leftPoseOfBody(R_BtoW, x.segment<3>(core::sx::kPos));
+  Eigen::Quaterniond q_CtoB(R_BtoW.transpose() * left.R_CtoW);
+  q_CtoB.normalize();
+  const Eigen::Vector3d p_CinB = R_BtoW.transpose() * (left.p_CinW - x.segment<3>(core::sx::kPos));
+  return frameTransform(t_ns, kBodyFrame, kCameraFrame, p_CinB, q_CtoB);
 }
 
 std::string poseInFrame(core::TimeNs t_ns, const core::StateVector& x) {

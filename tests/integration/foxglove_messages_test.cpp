@@ -142,6 +142,24 @@ TEST(FoxgloveMessages, PoseAndTransformCarryTheStatesPositionAndAttitude) {
   EXPECT_TRUE((qc * Eigen::Vector3d::UnitX()).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
 }
 
+TEST(FoxgloveMessages, TheGimballedCameraStaysLevelWhateverTheBodysRollAndPitch) {
+  core::StateVector x = core::StateVector::Zero();
+  x.segment<3>(core::sx::kPos) << 3.0, 4.0, 1.5;
+  x.segment<3>(core::sx::kEuler) << 0.4, -0.3, 0.7;  // roll, pitch, yaw
+  const Eigen::Quaterniond q_BtoW = attitude(x);
+  const json cam = checked(Channel::kTf, gimbalCameraTransform(0, x));
+  EXPECT_EQ(cam["parent_frame_id"], "base_link");
+  EXPECT_EQ(cam["child_frame_id"], "camera_left");
+  const auto& r = cam["rotation"];
+  const Eigen::Quaterniond q_CtoB(r["w"].get<double>(), r["x"].get<double>(), r["y"].get<double>(), r["z"].get<double>());
+  const Eigen::Quaterniond q_CtoW = q_BtoW * q_CtoB;
+  // In world: the optical axis horizontal along the yaw, the image's y axis straight down.
+  EXPECT_TRUE((q_CtoW * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d(std::cos(0.7), std::sin(0.7), 0.0), 1e-12));
+  EXPECT_TRUE((q_CtoW * Eigen::Vector3d::UnitY()).isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_NEAR(cam["translation"]["x"].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(cam["translation"]["z"].get<double>(), 0.0, 1e-12);
+}
+
 TEST(FoxgloveMessages, StateAndCovarianceAreNamedNumbersWithNaNAsNull) {
   const json s = checked(Channel::kTruthState, vehicleState(0, someState(), true, 0.8, std::nan("")));
   EXPECT_NEAR(s["euler_deg"]["yaw"].get<double>(), 90.0, 1e-9);
