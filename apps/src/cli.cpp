@@ -449,6 +449,33 @@ Finish defineMonitor(CLI::App& app) {
   };
 }
 
+Finish defineFoxglove(CLI::App& app) {
+  auto r = std::make_shared<FoxgloveArgs>();
+  addValue(app, "--domain", "N", "DDS domain (default 0)",
+           [r](const std::string& v) { r->domain = toLong("--domain", v, 0, 232); });
+  addValue(
+      app, "--interface", "NAME", "DDS network interface or address (default lo)", [r](const std::string& v) {
+        if (!dds::isValidInterfaceName(v)) {
+          throw ConfigError("--interface: '" + v + "' is not an interface name or address (e.g. lo, eth0)");
+        }
+        r->interface = v;
+      });
+  addValue(app, "--port", "P", "WebSocket port on 127.0.0.1 (default 8765; 0: any free port)",
+           [r](const std::string& v) { r->port = toLong("--port", v, 0, 65535); });
+  addValue(app, "--duration", "S", "stop after S seconds (default: at Ctrl-C)", [r](const std::string& text) {
+    r->duration_s = toDouble("--duration", text);
+    if (!(r->duration_s > 0.0 && r->duration_s <= kMaxMonitorDurationS)) {
+      throw ConfigError("--duration: '" + text + "' is not allowed (allowed: more than 0 up to " +
+                        std::to_string(static_cast<long>(kMaxMonitorDurationS)) +
+                        " seconds; leave it out to run until Ctrl-C)");
+    }
+  });
+  return [r](const Rest& rest) -> CommandLine {
+    if (!rest.empty()) unknownFlag("foxglove", rest.front());
+    return *r;
+  };
+}
+
 Finish defineRender(CLI::App& app) {
   auto r = std::make_shared<RenderArgs>();
   auto have_pose = std::make_shared<bool>(false);
@@ -558,6 +585,8 @@ constexpr CommandSpec kCommands[] = {
      defineCampaign},
     {"monitor", "monitor [OPTIONS]",
      "Show the DDS topics of a running flight: rates, latency, drops, tasks, events.", defineMonitor},
+    {"foxglove", "foxglove [OPTIONS]",
+     "Serve the DDS topics of a running flight to Foxglove (WebSocket, ws://127.0.0.1:8765).", defineFoxglove},
     {"render", "render WORLD.yaml --pose x,y,z,yaw --out DIR [OPTIONS]",
      "Write the stereo pair at a pose (left, right, depth, disparity).", defineRender},
     {"trim", "trim AIRFRAME.yaml --speed V", "Print the level-flight trim of an airframe.", defineTrim},
@@ -690,6 +719,10 @@ MonitorArgs parseMonitorArgs(const std::vector<std::string>& args) {
   return std::get<MonitorArgs>(parseAlone("monitor", args));
 }
 
+FoxgloveArgs parseFoxgloveArgs(const std::vector<std::string>& args) {
+  return std::get<FoxgloveArgs>(parseAlone("foxglove", args));
+}
+
 RenderArgs parseRenderArgs(const std::vector<std::string>& args) {
   return std::get<RenderArgs>(parseAlone("render", args));
 }
@@ -744,6 +777,7 @@ usage:
               [--backend local|slurm] [--slurm-partition P] [--slurm-time HH:MM:SS] [--slurm-arg ARG]...
   aerobat campaign --resume DIR [--rerun-missing] [--slurm-time HH:MM:SS] ...
   aerobat monitor [--domain N] [--interface NAME] [--duration S] [--once] [--json] [--trace FILE]
+  aerobat foxglove [--domain N] [--interface NAME] [--port P] [--duration S]
   aerobat render WORLD.yaml --pose x,y,z,yaw --out DIR [--set camera.key=value]...
   aerobat trim AIRFRAME.yaml --speed V
   aerobat summarize DIR
@@ -772,6 +806,8 @@ a CPU are not modelled). The default, `injected`, counts only `--inject` time.
 `campaign --backend slurm` submits the runs as Slurm job arrays (one run per array task) and
 waits for them; `--resume DIR` collects such a campaign after its submitting process died, and
 `--rerun-missing` submits again the runs that left no result.
+`foxglove` serves the DDS topics to Foxglove (Open connection -> Foxglove WebSocket ->
+ws://127.0.0.1:8765) until Ctrl-C; it listens on 127.0.0.1 only.
 `run --print-wiring` prints the mission's tasks and channels (who produces and who consumes
 each) and exits without flying; `=mermaid` prints the same graph as a Mermaid flowchart.
 )";

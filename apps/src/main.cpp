@@ -6,6 +6,7 @@
 
 #include "aerobat/apps/campaign_command.hpp"
 #include "aerobat/apps/cli.hpp"
+#include "aerobat/apps/foxglove_command.hpp"
 #include "aerobat/apps/monitor_command.hpp"
 #include "aerobat/apps/run_command.hpp"
 #include "aerobat/apps/summarize_command.hpp"
@@ -27,6 +28,7 @@ struct Dispatch {
   int operator()(const RenderArgs& a) const { return renderCommand(a); }
   int operator()(const TrimArgs& a) const { return trimCommand(a); }
   int operator()(const MonitorArgs& a) const { return monitorCommand(a); }
+  int operator()(const FoxgloveArgs& a) const { return foxgloveCommand(a); }
   int operator()(const SummarizeArgs& a) const { return summarizeCommand(a.dir); }
   int operator()(const WorldsArgs& a) const { return worldsCommand(a); }
   // Runs are child processes of this very executable.

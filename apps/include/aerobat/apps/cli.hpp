@@ -78,6 +78,14 @@ struct MonitorArgs {
   std::string trace_path;  ///< --trace FILE: one CSV row per received sample; empty: none
 };
 
+/// `aerobat foxglove` (foxglove_command.hpp).
+struct FoxgloveArgs {
+  long domain = 0;
+  std::string interface = "lo";  ///< the DDS interface, as for monitor
+  long port = 8765;              ///< WebSocket port on 127.0.0.1 (0: any free port)
+  double duration_s = 0.0;       ///< 0: until Ctrl-C / SIGTERM
+};
+
 struct RenderArgs {
   std::string world;
   double x = 0, y = 0, z = 0, yaw = 0;
@@ -116,7 +124,7 @@ struct WorldsArgs {
 
 /// A parsed command line: which command, with its arguments.
 using CommandLine = std::variant<HelpArgs, RunArgs, CampaignArgs, MonitorArgs, RenderArgs, TrimArgs, SummarizeArgs,
-                                 WorldsArgs>;
+                                 WorldsArgs, FoxgloveArgs>;
 
 /// Parse the whole command line (`argv[0]` is the program; argc >= 1). Parsing only, nothing
 /// runs: an unknown command or a malformed argument throws core::ConfigError with a one-line
@@ -127,6 +135,7 @@ using CommandLine = std::variant<HelpArgs, RunArgs, CampaignArgs, MonitorArgs, R
 [[nodiscard]] RunArgs parseRunArgs(const std::vector<std::string>& args);
 [[nodiscard]] CampaignArgs parseCampaignArgs(const std::vector<std::string>& args);
 [[nodiscard]] MonitorArgs parseMonitorArgs(const std::vector<std::string>& args);
+[[nodiscard]] FoxgloveArgs parseFoxgloveArgs(const std::vector<std::string>& args);
 [[nodiscard]] RenderArgs parseRenderArgs(const std::vector<std::string>& args);
 [[nodiscard]] TrimArgs parseTrimArgs(const std::vector<std::string>& args);
 [[nodiscard]] SummarizeArgs parseSummarizeArgs(const std::vector<std::string>& args);
