@@ -46,6 +46,8 @@ aerobat_add_test_dir(dds LIBS aerobat::dds aerobat::app)
 add_subdirectory(architecture)
 # MCAP writer: unit tests and the independent Node reader (tests/mcap/CMakeLists.txt).
 add_subdirectory(mcap)
+# The live view (`aerobat foxglove`): unit tests and the independent Node client (tests/foxglove/).
+add_subdirectory(foxglove)
 # Fuzz targets, replayed over their corpus and regression inputs (tests/fuzz/CMakeLists.txt).
 add_subdirectory(fuzz)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)

@@ -137,15 +137,19 @@ void FoxgloveBridge::onSample(dds::TopicId, const aerobat_msg_Frontiers& m, core
 
 void FoxgloveBridge::flush(core::TimeNs now_ns) {
   if (!(map_pending_ || frontiers_pending_) || now_ns < next_map_ns_) return;
+  bool sent = false;
   if (map_pending_ && wanted(Channel::kMap)) {
     emitMap();
     map_pending_ = false;
+    sent = true;
   }
   if (frontiers_pending_ && map_.valid && wanted(Channel::kFrontiers)) {
     emitFrontiers();
     frontiers_pending_ = false;
+    sent = true;
   }
-  next_map_ns_ = now_ns + map_period_ns_;
+  // The period starts at a send: what could not go yet (no reader, no map) goes when it can.
+  if (sent) next_map_ns_ = now_ns + map_period_ns_;
 }
 
 void FoxgloveBridge::emitMap() { emit(Channel::kMap, map_.t_ns, grid(map_.t_ns, map_.view)); }

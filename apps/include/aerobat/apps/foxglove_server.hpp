@@ -32,7 +32,7 @@ class FoxgloveServer {
     std::string address = "127.0.0.1";  ///< never another by default (issue #21)
     std::uint16_t port = 8765;          ///< 0: any free port (port() tells which)
     std::string name = "aerobat";       ///< serverInfo name
-    std::vector<std::pair<std::string, std::string>> metadata;  ///< serverInfo metadata
+    std::vector<std::pair<std::string, std::string>> metadata = {};  ///< serverInfo metadata
     std::size_t max_queued_bytes = std::size_t{32} << 20;       ///< per client
   };
   /// One channel to advertise (owned copies of the table's strings).

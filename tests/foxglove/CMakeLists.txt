@@ -1,0 +1,14 @@
+# The live view (`aerobat foxglove`): GoogleTest binaries per tests/foxglove/*.cpp (the protocol's
+# framing, the bridge from DDS samples to channel messages, the server with a Beast client), and
+# the independent client: @foxglove/ws-protocol in Node subscribing to every channel while a
+# short lockstep flight publishes on DDS domain 232, which no other test uses
+# (node/run_foxglove_client.sh; SKIP without node).
+aerobat_add_test_dir(foxglove LIBS aerobat::app)
+
+add_test(NAME FoxgloveNodeClient.SeesTheFlightLive
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/node/run_foxglove_client.sh
+                 $<TARGET_FILE:aerobat> ${PROJECT_SOURCE_DIR}/config/missions/default.yaml 232
+                 ${CMAKE_BINARY_DIR}/node/foxglove)
+# A flight in lockstep beside the bridge: one at a time with the other whole-flight tests.
+set_tests_properties(FoxgloveNodeClient.SeesTheFlightLive PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                     LABELS "foxglove;node" RESOURCE_LOCK realtime_cpu)
