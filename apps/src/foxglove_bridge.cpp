@@ -37,7 +37,10 @@ std::vector<FoxgloveServer::Channel> serverChannels() {
 }
 
 FoxgloveBridge::FoxgloveBridge(Options options, Wanted wanted)
-    : o_(options), wanted_(std::move(wanted)), map_period_ns_(core::periodFromRateHz(options.map_max_hz)) {}
+    : o_(options),
+      wanted_(std::move(wanted)),
+      map_period_ns_(core::periodFromRateHz(options.map_max_hz)),
+      state_period_ns_(core::periodFromRateHz(options.state_max_hz)) {}
 
 void FoxgloveBridge::emit(Channel c, core::TimeNs t_ns, std::string payload) {
   ++made_[static_cast<std::size_t>(c)];
@@ -52,6 +55,14 @@ std::vector<FoxgloveServer::Message> FoxgloveBridge::take() {
 
 void FoxgloveBridge::onSample(dds::TopicId id, const aerobat_msg_VehicleState& m, core::TimeNs) {
   const core::TimeNs t = m.header.t_sample;
+  // Decimation: keep a sample at least a period (less an eighth, for the producer's grid)
+  // after the last one kept; a sample from the past (a new run) restarts it.
+  core::TimeNs& last = id == dds::TopicId::kTruth ? last_truth_ns_ : last_estimate_ns_;
+  if (last != INT64_MIN && t >= last && t - last < state_period_ns_ - state_period_ns_ / 8) {
+    ++decimated_;
+    return;
+  }
+  last = t;
   const core::StateVector x = stateOf(m);
   if (id == dds::TopicId::kTruth) {
     if (wanted(Channel::kTruthPose)) emit(Channel::kTruthPose, t, poseInFrame(t, x));

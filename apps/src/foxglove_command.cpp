@@ -68,11 +68,12 @@ int foxgloveCommand(const FoxgloveArgs& args) {
   const FoxgloveServer::Stats s = server.stats();
   std::uint64_t made = 0;
   for (const auto& c : foxglove::channels()) made += bridge.made(c.channel);
-  std::printf("aerobat foxglove: %llu DDS samples, %llu messages made, %llu frames sent to %llu client(s), "
-              "%llu dropped for slow clients, %llu samples skipped\n",
-              static_cast<unsigned long long>(samples), static_cast<unsigned long long>(made),
+  std::printf("aerobat foxglove: %llu DDS samples (%llu state samples decimated, %llu skipped), %llu messages made, "
+              "%llu frames sent to %llu client(s), %llu dropped for slow clients\n",
+              static_cast<unsigned long long>(samples), static_cast<unsigned long long>(bridge.decimated()),
+              static_cast<unsigned long long>(bridge.skipped()), static_cast<unsigned long long>(made),
               static_cast<unsigned long long>(s.frames_sent), static_cast<unsigned long long>(s.clients_connected),
-              static_cast<unsigned long long>(s.frames_dropped), static_cast<unsigned long long>(bridge.skipped()));
+              static_cast<unsigned long long>(s.frames_dropped));
   std::fflush(stdout);
   return 0;
 }

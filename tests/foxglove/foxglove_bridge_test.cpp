@@ -69,6 +69,20 @@ TEST(FoxgloveBridge, AnEstimateGivesBothTransformsThePoseTheStateAndTheCovarianc
   EXPECT_DOUBLE_EQ(truth[1].second["clearance_m"].get<double>(), 1.0);
 }
 
+TEST(FoxgloveBridge, TheStateIsDecimatedToItsRatePerTopicAndANewRunRestartsIt) {
+  Rig rig({Channel::kEstimatePose, Channel::kTruthPose});
+  for (int k = 0; k < 100; ++k) {  // 1 s of 100 Hz state
+    rig.bridge.onSample(TopicId::kEstimate, someState(5'000'000'000 + k * 10'000'000LL), 0);
+    rig.bridge.onSample(TopicId::kTruth, someState(5'000'000'000 + k * 10'000'000LL), 0);
+  }
+  auto ms = rig.take();
+  EXPECT_EQ(countOf(ms, Channel::kEstimatePose), 25u);  // 25 Hz: every 4th
+  EXPECT_EQ(countOf(ms, Channel::kTruthPose), 25u);
+  EXPECT_EQ(rig.bridge.decimated(), 150u);
+  rig.bridge.onSample(TopicId::kEstimate, someState(1'000'000), 0);  // earlier: another run
+  EXPECT_EQ(countOf(rig.take(), Channel::kEstimatePose), 1u);
+}
+
 TEST(FoxgloveBridge, NothingIsEncodedForAChannelNobodyReads) {
   Rig rig({Channel::kEstimatePose});
   rig.bridge.onSample(TopicId::kEstimate, someState(5), 0);

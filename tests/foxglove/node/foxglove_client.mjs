@@ -158,7 +158,8 @@ try {
   check(channels.size >= 8, `only ${channels.size} channels advertised`);
   check(errors.length === 0, `client errors: ${errors.join("; ")}`);
   check(invalid.length === 0, `invalid messages (${invalid.length}), first: ${invalid.slice(0, 5).join(" | ")}`);
-  // Margins: a 4 s flight has 400 truth and estimate samples, 20 plans, 40 camera frames.
+  // Margins: a 4 s flight has 100 truth and estimate messages each (100 Hz state decimated to
+  // 25 Hz by the bridge), 20 plans, 40 camera frames.
   const atLeast = {
     "/aerobat/state/truth/pose": 50,
     "/aerobat/state/estimate/pose": 50,

@@ -7,8 +7,8 @@
 /// | DDS topic              | channels                                                        |
 /// |------------------------|-----------------------------------------------------------------|
 /// | aerobat/state/estimate | /tf (world→base_link, base_link→camera_left), estimate pose,    |
-/// |                        | estimate state, covariance                                      |
-/// | aerobat/state/truth    | truth pose, truth state                                         |
+/// |                        | estimate state, covariance, at most Options::state_max_hz       |
+/// | aerobat/state/truth    | truth pose, truth state, at most Options::state_max_hz          |
 /// | aerobat/trajectory     | /aerobat/trajectory (knots), /aerobat/smoothed_path              |
 /// | aerobat/map            | /aerobat/map (Grid), at most Options::map_max_hz, the newest     |
 /// | aerobat/frontiers      | /aerobat/frontiers, with the map                                 |
@@ -25,6 +25,7 @@
 /// Threads: one (the bridge's DDS loop).
 
 #include <array>
+#include <climits>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -45,6 +46,9 @@ class FoxgloveBridge {
  public:
   struct Options {
     double map_max_hz = 2.0;  ///< /aerobat/map and /aerobat/frontiers at most this often (wall clock)
+    /// The state channels at most this often (by t_sample): the live view decimates the 100 Hz
+    /// state (the flight log keeps it whole); a screen shows no more.
+    double state_max_hz = 25.0;
     int jpeg_quality = 80;
     double map_z_m = 0.0;     ///< height the grid and frontiers are drawn at
   };
@@ -72,6 +76,8 @@ class FoxgloveBridge {
   [[nodiscard]] std::uint64_t made(Channel c) const noexcept { return made_[static_cast<std::size_t>(c)]; }
   /// Samples skipped as untrustworthy so far.
   [[nodiscard]] std::uint64_t skipped() const noexcept { return skipped_; }
+  /// State samples left out by the state_max_hz decimation so far.
+  [[nodiscard]] std::uint64_t decimated() const noexcept { return decimated_; }
 
  private:
   [[nodiscard]] bool wanted(Channel c) const { return wanted_(c); }
@@ -95,8 +101,11 @@ class FoxgloveBridge {
 
   Options o_;
   Wanted wanted_;
-  core::TimeNs map_period_ns_;
+  core::TimeNs map_period_ns_, state_period_ns_;
   core::TimeNs next_map_ns_ = 0;
+  /// t_sample of the last truth / estimate sample forwarded (INT64_MIN: none yet).
+  core::TimeNs last_truth_ns_ = INT64_MIN, last_estimate_ns_ = INT64_MIN;
+  std::uint64_t decimated_ = 0;
   HeldMap map_;
   HeldFrontiers frontiers_;
   bool map_pending_ = false, frontiers_pending_ = false;
