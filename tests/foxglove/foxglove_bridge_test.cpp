@@ -135,7 +135,7 @@ TEST(FoxgloveBridge, TheMapIsThrottledToItsRateAndTheNewestIsSentWhenThePeriodEn
   EXPECT_EQ(ms[0].first, Channel::kMap);
   EXPECT_EQ(ms[0].second["column_count"], 3);
 
-  // A second map inside the 0.5 s period is held, then sent (the newest) when it ends.
+  // A second map inside the 0.5 s period (2 Hz here) is held, then sent (the newest) when it ends.
   map.header.t_sample = 200;
   map.cells._buffer = cells_b;
   rig.bridge.onSample(TopicId::kMap, map, t0 + 100'000'000);

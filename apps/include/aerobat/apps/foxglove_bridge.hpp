@@ -45,7 +45,9 @@ namespace aerobat::apps::foxglove {
 class FoxgloveBridge {
  public:
   struct Options {
-    double map_max_hz = 2.0;  ///< /aerobat/map and /aerobat/frontiers at most this often (wall clock)
+    /// /aerobat/map and /aerobat/frontiers at most this often (wall clock): a 60 m x 40 m world
+    /// at 0.1 m is a 320 kB Grid message.
+    double map_max_hz = 1.0;
     /// The state channels at most this often (by t_sample): the live view decimates the 100 Hz
     /// state (the flight log keeps it whole); a screen shows no more.
     double state_max_hz = 25.0;
