@@ -27,6 +27,7 @@ struct NamesFiles {
     return !a.resume_dir.empty() || (!a.mission.empty() && !a.out_dir.empty());
   }
   bool operator()(const MonitorArgs&) const { return true; }
+  bool operator()(const FoxgloveArgs&) const { return true; }
   bool operator()(const RenderArgs& a) const { return !a.world.empty(); }
   bool operator()(const TrimArgs& a) const { return !a.airframe.empty(); }
   bool operator()(const SummarizeArgs& a) const { return !a.dir.empty(); }

@@ -60,7 +60,7 @@ class SimTask final : public middleware::Task {
     middleware::QueueWriter<FeatureFramePtr, 8> landmarks;
     /// The newest frame sent, for aerobat/camera/left (dds.camera: true); connected only when
     /// frames are rendered for a consumer anyway, so it never makes the sim render.
-    middleware::MailboxWriter<FramePtr> camera;
+    middleware::MailboxWriter<FramePtr> camera = {};
     EventWriter events;
   };
 

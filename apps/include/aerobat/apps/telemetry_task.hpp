@@ -57,7 +57,7 @@ class TelemetryTask final : public middleware::Task {
     middleware::QueueReader<PlanPtr, 256> plan_log;
     middleware::MailboxReader<MapPtr> map;
     /// The newest stereo frame (connected with dds.camera: true and DDS on).
-    middleware::MailboxReader<FramePtr> camera;
+    middleware::MailboxReader<FramePtr> camera = {};
     EventReader sim_events, estimation_events, planning_events, control_events;
     middleware::QueueReader<core::Event, middleware::DeadlineMonitor::kEventCapacity> monitor_events;
   };
