@@ -1,6 +1,9 @@
 #include "aerobat/apps/foxglove_command.hpp"
 
+#include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <string>
@@ -25,6 +28,10 @@ constexpr core::TimeNs kMaxWaitNs = 50 * core::kNsPerMs;
 
 int foxgloveCommand(const FoxgloveArgs& args) {
   using foxglove::Channel;
+  // A viewer yields to the flight: nice +10 (capped at 19 by the kernel), so that on a shared
+  // machine the flight's non-real-time telemetry task, which feeds DDS, runs first.
+  errno = 0;
+  if (nice(10) == -1 && errno != 0) std::fprintf(stderr, "aerobat foxglove: nice(10) failed, running at the caller's priority\n");
   using foxglove::FoxgloveServer;
   const int domain = static_cast<int>(args.domain);
   FoxgloveServer server(

@@ -6,7 +6,8 @@
 /// receives over the Foxglove WebSocket protocol on ws://127.0.0.1:P (8765 by default; never
 /// another address): the channels of foxglove_messages.hpp, with Foxglove's well-known schemas
 /// (FoxgloveBridge says which topic feeds which channel). The flight never waits for it: DDS
-/// decouples the two processes, and a slow client only loses its own messages.
+/// decouples the two processes, a slow client only loses its own messages, and the process
+/// lowers its own CPU priority (nice +10) so the flight's telemetry task goes first.
 ///
 /// Stops on Ctrl-C / SIGTERM (or after `--duration S`), closing every client, and prints what
 /// it served. Exit code 0; 1 when it cannot listen on the port or DDS cannot start.
