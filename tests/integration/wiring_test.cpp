@@ -3,11 +3,13 @@
 // second producer or consumer, and the command prints the graph without flying.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "aerobat/apps/cli.hpp"
+#include "aerobat/apps/dds_bridge.hpp"
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/stack.hpp"
 #include "aerobat/middleware/make_executor.hpp"
@@ -55,6 +57,31 @@ TEST(Wiring, EveryChannelOfTheDefaultMissionHasOneProducerAndOneConsumer) {
     EXPECT_EQ(static_cast<int>(t.out.size()), produced[t.config.name]) << t.config.name;
     EXPECT_EQ(static_cast<int>(t.in.size()), consumed[t.config.name]) << t.config.name;
   }
+}
+
+/// The wiring with DDS running (a DdsBridge on a domain of its own, on `lo`).
+Wiring wiringWithDds(const std::string& mission, std::vector<std::string> sets) {
+  sets.push_back("dds.domain=228");
+  const Mission m = loadMission(sourceDir() / "config/missions" / mission, sets);
+  auto executor = middleware::makeExecutor("lockstep");
+  const auto stack =
+      buildStack(m, StackEnv{.executor = *executor, .request_stop = [] {}, .dds = std::make_unique<DdsBridge>(m)});
+  return stack->wiring;
+}
+
+TEST(Wiring, TheCameraReachesTelemetryOnlyWithDdsTheCameraKeyAndRenderedFrames) {
+  const Wiring on = wiringWithDds("default.yaml", {"dds.camera=true"});
+  const auto it = std::find_if(on.channels().begin(), on.channels().end(),
+                               [](const auto& c) { return c.name == "camera_to_telemetry"; });
+  ASSERT_NE(it, on.channels().end());
+  EXPECT_EQ(it->producer, "sim");
+  EXPECT_EQ(it->consumers, std::vector<std::string>{"telemetry"});
+  EXPECT_EQ(it->kind, "mailbox");
+  EXPECT_FALSE(channelNames(wiringWithDds("default.yaml", {})).count("camera_to_telemetry")) << "dds.camera off";
+  EXPECT_FALSE(channelNames(wiringOf("default.yaml", {"dds.camera=true"})).count("camera_to_telemetry"))
+      << "DDS off";
+  // A LIDAR flight on the truth renders no frames: the key asks for none.
+  EXPECT_FALSE(channelNames(wiringWithDds("hallway.yaml", {"dds.camera=true"})).count("camera_to_telemetry"));
 }
 
 TEST(Wiring, ModesDecideTheSensorFlows) {
