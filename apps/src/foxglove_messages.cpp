@@ -286,15 +286,6 @@ std::string frameTransform(core::TimeNs t_ns, std::string_view parent, std::stri
   return j.dump();
 }
 
-std::string cameraTransform(core::TimeNs t_ns, const Eigen::Vector3d& p_B) {
-  // Optical axes in body (FLU) coordinates: x right = -y_B, y down = -z_B, z forward = x_B.
-  Eigen::Matrix3d R_CtoB;
-  R_CtoB.col(0) = -Eigen::Vector3d::UnitY();
-  R_CtoB.col(1) = -Eigen::Vector3d::UnitZ();
-  R_CtoB.col(2) = Eigen::Vector3d::UnitX();
-  return frameTransform(t_ns, kBodyFrame, kCameraFrame, p_B, Eigen::Quaterniond(R_CtoB));
-}
-
 std::string gimbalCameraTransform(core::TimeNs t_ns, const core::StateVector& x) {
   const Eigen::Matrix3d R_BtoW = core::eulerToRotation<double>(Eigen::Vector3d(x.segment<3>(core::sx::kEuler)));
   const model::CameraPose left = model::StereoRig::leftPoseOfBody(R_BtoW, x.segment<3>(core::sx::kPos));

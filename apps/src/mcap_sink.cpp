@@ -80,16 +80,13 @@ void McapSink::writeBatch(const RecordBatch& batch) {
   }
   for (const EstimateMsg& e : batch.estimates) {
     const core::TimeNs t = e.header.t_sample_ns;
-    if (!camera_tf_written_) {
-      put(Channel::kTf, t, fg::cameraTransform(t, o_.camera_left_B));
-      camera_tf_written_ = true;
-    }
     const double goal_m = (e.x.segment<3>(core::sx::kPos) - o_.goal_W).norm();
     put(Channel::kEstimateState, t, fg::vehicleState(t, e.x, e.valid, kNaN, goal_m));
     put(Channel::kEstimatePose, t, fg::poseInFrame(t, e.x));
     put(Channel::kCovariance, t, fg::covariance(t, e.cov_diag));
     put(Channel::kTf, t,
         fg::frameTransform(t, fg::kWorldFrame, fg::kBodyFrame, e.x.segment<3>(core::sx::kPos), fg::attitude(e.x)));
+    put(Channel::kTf, t, fg::gimbalCameraTransform(t, e.x));  // as the live view sends it
     vehicle_xy_ = e.x.segment<2>(core::sx::kPos);
   }
   std::vector<Eigen::Vector3d> points;

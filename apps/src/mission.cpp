@@ -169,6 +169,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   m.flight_log.mcap = flight_log.get<bool>("mcap", true);
   m.flight_log.compression = flight_log.getEnum("compression", "zstd", {"zstd", "lz4", "none"});
   m.flight_log.map_hz = flight_log.getNumber("map_hz", 2.0, 0.1, 100.0);
+  m.flight_log.camera_hz = flight_log.getNumber("camera_hz", 2.0, 0.0, 10.0);
   readTasks(root, m);
   readFaults(root, m);
   // Aliases the thesis' vocabulary uses: planner.rate_hz and control.rate_hz set the task rates.

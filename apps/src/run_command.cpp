@@ -237,9 +237,6 @@ McapSinkOptions mcapSinkOptions(const Mission& mission, const RunHeader& header)
   o.map_hz = mission.flight_log.map_hz;
   o.goal_W = mission.goal.position_W;
   o.map_z_m = mission.start.position_W.z();
-  // The left camera sits half the baseline to the left of the body origin (a body-fixed
-  // approximation: the gimbal's roll/pitch is not in the transform).
-  o.camera_left_B = Eigen::Vector3d(0.0, 0.5 * mission.camera.geometry.baseline_m, 0.0);
   o.run_metadata = {{"mission", header.mission},
                     {"seed", std::to_string(header.seed)},
                     {"clock", std::string(core::name(header.clock))},

@@ -120,11 +120,13 @@ ControlTask::Options controlOptions(const Mission& m) {
           .hold = std::make_shared<const control::LevelFlightHold>(levelFlightHold(m))};
 }
 
-TelemetryTask::Options telemetryOptions(const Mission& m, bool quiet) {
+TelemetryTask::Options telemetryOptions(const Mission& m, bool quiet, bool dds_camera, bool log_camera) {
   return {.goal_W = m.goal.position_W,
           .task_stats_hz = m.dds.task_stats_hz,
           .map_hz = m.dds.map_hz,
           .camera_hz = m.dds.camera_hz,
+          .dds_camera = dds_camera,
+          .log_camera_hz = log_camera ? m.flight_log.camera_hz : 0.0,
           .reserve_samples = static_cast<std::size_t>(m.time_limit_s * m.task("sim").rateHz()) + 16,
           .quiet = quiet};
 }
@@ -147,8 +149,12 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
   const bool features = m.nmpc.transcription.visibility.enabled ||
                           (env.record_problems && (ukf || !m.world->landmarks().empty()));
   const bool landmarks = features && !ukf;
-  // aerobat/camera/left: only frames rendered for a consumer anyway, only when DDS runs.
-  const bool camera = m.dds.camera && env.dds != nullptr && (ukf || stereo_map);
+  // The left camera for aerobat/camera/left (when DDS runs) and for flight.mcap (when the run
+  // records): only frames rendered for a consumer anyway.
+  const bool dds_camera = m.dds.camera && env.dds != nullptr && (ukf || stereo_map);
+  const bool log_camera =
+      env.recorder != nullptr && m.flight_log.mcap && m.flight_log.camera_hz > 0.0 && (ukf || stereo_map);
+  const bool camera = dds_camera || log_camera;
   using FrameWriter = middleware::QueueWriter<FramePtr, 8>;
   using FrameReader = middleware::QueueReader<FramePtr, 8>;
   using ScanWriter = middleware::QueueWriter<core::LidarScan, 64>;
@@ -229,7 +235,7 @@ std::unique_ptr<Stack> buildStack(const Mission& m, StackEnv env) {
   s->monitor = std::make_unique<middleware::DeadlineMonitor>(env.executor, m.task("monitor"));
 
   s->telemetry = std::make_unique<TelemetryTask>(
-      m.task("telemetry"), telemetryOptions(m, env.quiet),
+      m.task("telemetry"), telemetryOptions(m, env.quiet, dds_camera, log_camera),
       TelemetryTask::Ports{
           .truth_log = w.reader(ch.truth_log, "telemetry"),
           .estimate_log = w.reader(ch.estimate_log, "telemetry"),

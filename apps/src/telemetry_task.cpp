@@ -14,6 +14,7 @@ TelemetryTask::TelemetryTask(const middleware::TaskConfig& config, const Options
       stats_period_ns_(core::periodFromRateHz(options.task_stats_hz)),
       map_period_ns_(core::periodFromRateHz(options.map_hz)),
       camera_period_ns_(core::periodFromRateHz(options.camera_hz)),
+      log_camera_period_ns_(options.log_camera_hz > 0.0 ? core::periodFromRateHz(options.log_camera_hz) : 0),
       recorder_(recorder) {
   log_.truth.reserve(options.reserve_samples);
   log_.estimates.reserve(options.reserve_samples);
@@ -40,6 +41,14 @@ void TelemetryTask::drainAll() {
     drainInto(*q, log_.events);
   }
   drainInto(ports_.monitor_events, log_.events);
+  FramePtr frame;
+  if (ports_.camera.connected() && ports_.camera.tryRead(frame) && frame) latest_frame_ = std::move(frame);
+  if (recorder_ && log_camera_period_ns_ > 0 && latest_frame_ && latest_frame_ != recorded_frame_ &&
+      latest_frame_->header.t_sample_ns >= next_log_camera_ns_) {
+    new_frames_.push_back(latest_frame_);
+    recorded_frame_ = latest_frame_;
+    next_log_camera_ns_ = latest_frame_->header.t_sample_ns + log_camera_period_ns_;
+  }
   MapPtr map;
   if (ports_.map.tryRead(map) && map) {
     if (recorder_) new_maps_.push_back(map);
@@ -59,6 +68,8 @@ void TelemetryTask::handOver() {
   new_maps_.clear();
   batch_.task_stats.swap(new_stats_);
   new_stats_.clear();
+  batch_.frames.swap(new_frames_);
+  new_frames_.clear();
   recorder_->submit(batch_);
   recorded_ = now;
 }
@@ -101,9 +112,9 @@ void TelemetryTask::publish(const Marks& from, core::TimeNs t_run_ns, bool force
     published_map_ = log_.map;
     next_map_ns_ = t_run_ns + map_period_ns_;
   }
-  FramePtr frame;
-  if (ports_.camera.connected() && t_run_ns >= next_camera_ns_ && ports_.camera.tryRead(frame) && frame) {
-    dds_->publishImage(*frame);
+  if (o_.dds_camera && latest_frame_ && latest_frame_ != published_frame_ && t_run_ns >= next_camera_ns_) {
+    dds_->publishImage(*latest_frame_);
+    published_frame_ = latest_frame_;
     next_camera_ns_ = t_run_ns + camera_period_ns_;
   }
   if (force || t_run_ns >= next_stats_ns_) {

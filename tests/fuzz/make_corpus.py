@@ -193,7 +193,8 @@ def dictionaries():
     table = table[:table.index("};")]
     commands = re.findall(r'\{"([a-z]+)",', table)
     words = re.findall(r'"([a-z]+(?: [a-z]+)*) ', table)
-    flags = re.findall(r'"(--?[a-z][a-z-=]*)"', cli) + re.findall(r'command == "([a-z]+)"', cli) + commands
+    # ... and the words an argument is compared against (v == "measured", rest.front() != "generate").
+    flags = re.findall(r'"(--?[a-z][a-z-=]*)"', cli) + re.findall(r'[!=]= "([a-z]+)"', cli) + commands
     flags += [w for line in words for w in line.split()]
     # --flag=value, as CLI11 takes it (--print-wiring's value comes only that way).
     flags += ["--print-wiring=", "--print-wiring=mermaid", "--print-wiring=text", "--out="]

@@ -134,12 +134,6 @@ TEST(FoxgloveMessages, PoseAndTransformCarryTheStatesPositionAndAttitude) {
   const json tf = checked(Channel::kTf, frameTransform(0, kWorldFrame, kBodyFrame, x.segment<3>(0), q));
   EXPECT_EQ(tf["parent_frame_id"], "world");
   EXPECT_EQ(tf["child_frame_id"], "base_link");
-  const json cam = checked(Channel::kTf, cameraTransform(0, Eigen::Vector3d(0.1, 0.05, 0.0)));
-  const auto& r = cam["rotation"];
-  const Eigen::Quaterniond qc(r["w"].get<double>(), r["x"].get<double>(), r["y"].get<double>(), r["z"].get<double>());
-  // The optical z axis looks forward, x to the right (-y_B), y down (-z_B).
-  EXPECT_TRUE((qc * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
-  EXPECT_TRUE((qc * Eigen::Vector3d::UnitX()).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
 }
 
 TEST(FoxgloveMessages, TheGimballedCameraStaysLevelWhateverTheBodysRollAndPitch) {

@@ -4,9 +4,10 @@
 //     summary offsets, every message in log-time order, every channel with a schema;
 //   - every message parses as JSON and conforms to its channel's JSON Schema (type, required,
 //     properties, items, additionalProperties);
+//   - with --camera 1 (a run that renders frames), at least one left camera image;
 //   - counts: truth state and pose = trajectory.csv rows, trajectory and smoothed path =
 //     plans.csv rows, events = events.jsonl lines; estimate channels equal and non-empty,
-//     /tf = estimates + 1 (the static camera transform); a map and frontier message each at least
+//     /tf = 2 x estimates (world → base_link, base_link → camera_left); a map and frontier message each at least
 //     once, a task_stats message at least once;
 //   - a streaming reader over the whole file reads the same number of messages.
 // With --killed, the run was killed: only the streaming reader is used (the file has no
@@ -174,7 +175,8 @@ if (killed) {
   check(c(T.events) === eventLines, `${T.events}: ${c(T.events)} messages, events.jsonl ${eventLines} lines`);
   check(c(T.estimate) > 0 && c(T.estimatePose) === c(T.estimate) && c(T.covariance) === c(T.estimate),
         `estimate channels: ${c(T.estimate)}, ${c(T.estimatePose)}, ${c(T.covariance)}`);
-  check(c(T.tf) === c(T.estimate) + 1, `${T.tf}: ${c(T.tf)}, estimates + 1 = ${c(T.estimate) + 1}`);
+  check(c(T.tf) === 2 * c(T.estimate), `${T.tf}: ${c(T.tf)}, 2 x estimates = ${2 * c(T.estimate)}`);
+  if (args["--camera"] === "1") check(c(T.camera) > 0, `${T.camera}: no image (the run renders frames)`);
   check(c(T.map) > 0 && c(T.frontiers) === c(T.map), `map ${c(T.map)}, frontiers ${c(T.frontiers)}`);
   check(c(T.stats) > 0, "no task_stats message");
   const s = streamRead("stream");

@@ -32,7 +32,7 @@ echo "lockstep flight (hallway, ukf: camera frames, estimates with covariance)"
   cat "$work/lockstep.log"
   exit 1
 }
-node "$node_dir/check_flight.mjs" --run "$work/lockstep"
+node "$node_dir/check_flight.mjs" --run "$work/lockstep" --camera 1
 
 echo "real-time flight killed with SIGKILL after ${KILL_AFTER_S} s"
 "$aerobat" run config/missions/hallway.yaml --clock realtime --no-dds --quiet --seed 1 \

@@ -74,11 +74,9 @@ inline constexpr std::string_view kMessageEncoding = "json";
 /// foxglove.FrameTransform `parent` → `child` (child's origin and axes in the parent frame).
 [[nodiscard]] std::string frameTransform(core::TimeNs t_ns, std::string_view parent, std::string_view child,
                                          const Eigen::Vector3d& translation, const Eigen::Quaterniond& rotation);
-/// The static base_link → camera_left transform of a camera at `p_B` looking along body x.
-[[nodiscard]] std::string cameraTransform(core::TimeNs t_ns, const Eigen::Vector3d& p_B);
 /// base_link → camera_left of aerobat's gimballed stereo camera (model/camera_rig.hpp): the
 /// left camera sits at the vehicle position, level, looking along the yaw of state `x`, so
-/// the transform undoes the body's roll and pitch (the static cameraTransform() holds only in
+/// the transform undoes the body's roll and pitch (a body-fixed camera transform would hold only in
 /// level flight).
 [[nodiscard]] std::string gimbalCameraTransform(core::TimeNs t_ns, const core::StateVector& x);
 /// foxglove.PoseInFrame in world.

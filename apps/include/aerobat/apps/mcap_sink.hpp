@@ -5,13 +5,16 @@
 /// live bridge shows, at full rate:
 ///
 ///   /aerobat/state/truth, /aerobat/state/truth/pose    one per truth sample (= trajectory.csv rows)
-///   /aerobat/state/estimate, …/pose, …/covariance, /tf one per estimate
+///   /aerobat/state/estimate, …/pose, …/covariance     one per estimate
+///   /tf                                                two per estimate: world → base_link and
+///                                                      the gimballed base_link → camera_left
 ///   /aerobat/trajectory, /aerobat/smoothed_path        one per planning cycle (= plans.csv rows;
 ///                                                      an infeasible cycle changes nothing drawn)
 ///   /aerobat/events                                    one per event (= events.jsonl rows)
 ///   /aerobat/map, /aerobat/frontiers                   the map snapshots, at most flight_log.map_hz
 ///   /aerobat/task_stats                                as the recorder receives them
-///   /aerobat/camera/left                               the left camera frames handed over, JPEG
+///   /aerobat/camera/left                               the left camera at ≤ flight_log.camera_hz, JPEG
+///                                                      (when frames are rendered: ukf or stereo map)
 ///
 /// Message log times are run time (ns since the executor's epoch), so a lockstep flight's file
 /// has the flight's times, not the machine's. Every channel is advertised up front, even one
@@ -42,7 +45,6 @@ struct McapSinkOptions {
   std::chrono::milliseconds flush_period{1000};  ///< wall time a written message may wait in memory
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();  ///< for goal_distance_m
   double map_z_m = 1.5;                  ///< height the 2D map and frontiers are drawn at
-  Eigen::Vector3d camera_left_B = Eigen::Vector3d::Zero();  ///< left camera's position in base_link
   mcap::KeyValueMap run_metadata;        ///< the `run` metadata record (mission, seed, ...)
 };
 
@@ -71,7 +73,6 @@ class McapSink final : public RecordSink {
   std::chrono::steady_clock::time_point next_flush_;
   core::TimeNs next_map_ns_ = 0;
   core::TimeNs map_period_ns_;
-  bool camera_tf_written_ = false;
   Eigen::Vector2d vehicle_xy_ = Eigen::Vector2d::Zero();  ///< latest estimate (or truth) position
   mapping::FrontierSearch frontier_search_;
   mapping::FrontierSet frontier_set_;

@@ -63,6 +63,9 @@ struct FlightLogOptions {
   bool mcap = true;                      ///< DIR/flight.mcap (mcap_sink.hpp)
   std::string compression = "zstd";      ///< flight.mcap chunk compression: zstd, lz4, none
   double map_hz = 2.0;                   ///< map and frontier messages in flight.mcap, at most this often
+  /// The left camera in flight.mcap at most this often, when frames are rendered (ukf, or a
+  /// stereo map); 0: none.
+  double camera_hz = 2.0;
 };
 
 struct Mission {

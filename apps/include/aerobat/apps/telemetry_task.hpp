@@ -8,7 +8,7 @@
 /// overruns from the DeadlineMonitor, infeasible plans, collision, goal, ...), task
 /// statistics at dds.task_stats_hz and the map with its frontiers whenever a new snapshot
 /// arrives and at least at dds.map_hz, and (dds.camera: true) the newest left image at most at
-/// dds.camera_hz. It is the only task that does I/O or calls DDS. Each
+/// dds.camera_hz (the flight log gets it at most at flight_log.camera_hz). It is the only task that does I/O or calls DDS. Each
 /// cycle it hands what it drained to the flight recorder (when the run has one), whose own
 /// thread writes it: the records, every new map snapshot and the task statistics at
 /// dds.task_stats_hz. Everything it collected is read by the run command after run() returns.
@@ -47,6 +47,8 @@ class TelemetryTask final : public middleware::Task {
     double task_stats_hz = 2.0;                        ///< aerobat/task_stats rate
     double map_hz = 1.0;                               ///< aerobat/map and frontiers, at least
     double camera_hz = 10.0;                           ///< aerobat/camera/left, at most
+    bool dds_camera = false;                           ///< publish aerobat/camera/left (dds.camera)
+    double log_camera_hz = 0.0;                        ///< frames to the recorder, at most; 0: none
     std::size_t reserve_samples = 0;                   ///< log capacity reserved up front
     bool quiet = false;                                ///< no progress line
   };
@@ -56,7 +58,8 @@ class TelemetryTask final : public middleware::Task {
     middleware::QueueReader<CommandMsg, 4096> command_log;
     middleware::QueueReader<PlanPtr, 256> plan_log;
     middleware::MailboxReader<MapPtr> map;
-    /// The newest stereo frame (connected with dds.camera: true and DDS on).
+    /// The newest stereo frame (connected when frames are rendered and go to DDS, dds.camera,
+    /// or to the flight log, flight_log.camera_hz).
     middleware::MailboxReader<FramePtr> camera = {};
     EventReader sim_events, estimation_events, planning_events, control_events;
     middleware::QueueReader<core::Event, middleware::DeadlineMonitor::kEventCapacity> monitor_events;
@@ -103,6 +106,11 @@ class TelemetryTask final : public middleware::Task {
   std::unique_ptr<DdsBridge> dds_;
   core::TimeNs stats_period_ns_, map_period_ns_, camera_period_ns_;
   core::TimeNs next_stats_ns_ = 0, next_map_ns_ = 0, next_camera_ns_ = 0, last_release_ns_ = 0;
+  core::TimeNs log_camera_period_ns_ = 0, next_log_camera_ns_ = 0;
+  FramePtr latest_frame_;       ///< the newest frame read from the camera mailbox
+  FramePtr published_frame_;    ///< the frame last published on DDS
+  FramePtr recorded_frame_;     ///< the frame last handed to the recorder
+  std::vector<FramePtr> new_frames_;  ///< frames for the recorder since the last hand-over
   FlightRecorder* recorder_;
   Marks recorded_;      ///< what the recorder has had
   RecordBatch batch_;   ///< reused for each hand-over
