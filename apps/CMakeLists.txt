@@ -21,3 +21,10 @@ endif()
 # aerobat-triage RUN_DIR...: the failure class of each run (failure_triage.hpp).
 add_executable(aerobat-triage tools/triage_main.cpp)
 target_link_libraries(aerobat-triage PRIVATE aerobat_flags aerobat::app)
+
+# Boost.Asio (the Foxglove WebSocket server) uses std::atomic_thread_fence, which GCC's
+# ThreadSanitizer does not model and -Wtsan reports: under the tsan preset the server's files
+# compile without that warning (TSan may then miss or misreport races inside Asio itself).
+if(AEROBAT_SANITIZER STREQUAL "tsan")
+  set_source_files_properties(src/foxglove_server.cpp PROPERTIES COMPILE_OPTIONS "-Wno-tsan")
+endif()

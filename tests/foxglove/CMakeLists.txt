@@ -4,6 +4,10 @@
 # short lockstep flight publishes on DDS domain 232, which no other test uses
 # (node/run_foxglove_client.sh; SKIP without node).
 aerobat_add_test_dir(foxglove LIBS aerobat::app)
+# The Beast client's Asio uses std::atomic_thread_fence, which -Wtsan reports (apps/CMakeLists.txt).
+if(AEROBAT_SANITIZER STREQUAL "tsan")
+  set_source_files_properties(foxglove_server_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-tsan")
+endif()
 
 add_test(NAME FoxgloveNodeClient.SeesTheFlightLive
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/node/run_foxglove_client.sh
