@@ -13,8 +13,8 @@ aerobat=$1
 root=${3:-$(cd "$here/../../.." && pwd)}
 KILL_AFTER_S=${KILL_AFTER_S:-4}
 
-# shellcheck source=npm_install.sh
-source "$here/npm_install.sh" "$2"
+# shellcheck source=../../npm_install.sh
+source "$here/../../npm_install.sh" "$2" "flight.mcap was not checked by an independent reader" @mcap/core @mcap/support
 cp "$here/check_flight.mjs" "$node_dir/"
 
 work=$(mktemp -d)

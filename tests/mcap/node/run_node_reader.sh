@@ -10,8 +10,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 writer=$1
 
-# shellcheck source=npm_install.sh
-source "$here/npm_install.sh" "$2"
+# shellcheck source=../../npm_install.sh
+source "$here/../../npm_install.sh" "$2" "the MCAP files were not checked by an independent reader" @mcap/core @mcap/support
 cp "$here/read_mcap.mjs" "$node_dir/"
 
 work=$(mktemp -d)
