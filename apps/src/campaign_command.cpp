@@ -361,11 +361,15 @@ std::string cellFolderName(const CampaignCell& cell) {
     if (!s.empty()) s += "__";
     s += k + "-" + v;
   }
-  for (char& ch : s) {
+  return folderSafe(std::move(s));
+}
+
+std::string folderSafe(std::string name) {
+  for (char& ch : name) {
     const bool ok = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '_';
     if (!ok) ch = '_';
   }
-  return s;
+  return name;
 }
 
 CampaignRunResult readRunSummary(const std::filesystem::path& summary_json) {

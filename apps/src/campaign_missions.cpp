@@ -1,7 +1,6 @@
 // `aerobat campaign` over several missions (campaign_command.hpp: campaignOfMissions): one
 // campaign per mission into its own folder, and the tables that gather them, one row per
 // mission with its tags.
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -16,6 +15,7 @@
 #include "aerobat/apps/mission.hpp"
 #include "aerobat/apps/json_text.hpp"
 #include "aerobat/apps/run_outputs.hpp"
+#include "aerobat/apps/text_escape.hpp"
 #include "aerobat/core/config.hpp"
 
 namespace aerobat::apps {
@@ -32,17 +32,7 @@ std::string missionFolder(const std::string& file) {
       break;
     }
   }
-  for (char& ch : name) {
-    const bool ok = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-' || ch == '_';
-    if (!ok) ch = '_';
-  }
-  return name;
-}
-
-std::string joined(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
+  return folderSafe(std::move(name));
 }
 
 }  // namespace

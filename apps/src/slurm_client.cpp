@@ -16,6 +16,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "aerobat/apps/text_escape.hpp"
+
 extern char** environ;
 
 namespace aerobat::apps {
@@ -33,12 +35,6 @@ std::vector<std::string> splitOn(const std::string& s, char sep) {
   std::istringstream is(s);
   while (std::getline(is, part, sep)) parts.push_back(part);
   return parts;
-}
-
-std::string joined(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
 }
 
 /// A command's words for an error message.

@@ -47,10 +47,6 @@ std::vector<middleware::Task*> Stack::tasks() const {
   return {sim.get(), estimation.get(), mapping.get(), planning.get(), control.get(), monitor.get(), telemetry.get()};
 }
 
-namespace {
-
-// Each task's options: the slice of the mission it needs, nothing more.
-
 SimTask::Options simOptions(const Mission& m) {
   return {.world = m.world,
           .airframe = m.airframe,
@@ -66,6 +62,10 @@ SimTask::Options simOptions(const Mission& m) {
           .seed = m.seed,
           .faults = m.faults};
 }
+
+namespace {
+
+// Each task's options: the slice of the mission it needs, nothing more.
 
 MappingTask::Options mappingOptions(const Mission& m, mapping::FieldBuild snapshot_field) {
   MappingTask::Options o;

@@ -42,6 +42,15 @@ char32_t nextCodePoint(std::string_view text, std::size_t& i) noexcept {
 
 }  // namespace detail
 
+std::string joined(const std::vector<std::string>& v, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) out += sep;
+    out += v[i];
+  }
+  return out;
+}
+
 std::string validUtf8(std::string_view text) {
   std::string out;
   out.reserve(text.size());

@@ -4,15 +4,9 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace aerobat::apps {
+#include "aerobat/apps/text_escape.hpp"
 
-namespace {
-std::string joined(const std::vector<std::string>& v, const char* sep) {
-  std::string out;
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
-  return out;
-}
-}  // namespace
+namespace aerobat::apps {
 
 void Wiring::task(const middleware::TaskConfig& config) {
   for (const auto& t : tasks_) {

@@ -47,19 +47,8 @@ class SimHarness {
     w_.task(m.task("estimation"));
     w_.task(m.task("mapping"));
     w_.task(m.task("telemetry"));
-    SimTask::Options o{.world = m.world,
-                       .airframe = m.airframe,
-                       .x0 = initialState(m),
-                       .u_trim = m.trim.u,
-                       .goal_W = m.goal.position_W,
-                       .goal_tolerance_m = m.goal.tolerance_m,
-                       .time_limit_s = m.time_limit_s,
-                       .substeps = m.sim_substeps,
-                       .imu = m.imu,
-                       .lidar = m.lidar,
-                       .camera = m.camera,
-                       .seed = m.seed,
-                       .faults = std::move(faults)};
+    SimTask::Options o = simOptions(m);  // as the stack builds it, with this test's faults
+    o.faults = std::move(faults);
     sim_ = std::make_unique<SimTask>(m.task("sim"), std::move(o),
                                      SimTask::Ports{.command = w_.reader(ch_.command, "sim"),
                                                     .truth_to_estimation = w_.writer(ch_.truth_to_estimation, "sim"),

@@ -33,6 +33,8 @@ using CampaignCell = std::vector<std::pair<std::string, std::string>>;
 /// digits, `.`, `-` and `_` become `_`, so two settings may map to one name: campaignCommand
 /// refuses such a campaign before any run (core::ConfigError naming both settings).
 [[nodiscard]] std::string cellFolderName(const CampaignCell& cell);
+/// `name` with every character but letters, digits, `.`, `-` and `_` turned into `_`.
+[[nodiscard]] std::string folderSafe(std::string name);
 
 /// `key=value ...` of a cell, `all` when nothing is varied (progress lines, tables, errors).
 [[nodiscard]] std::string campaignCellLabel(const CampaignCell& cell);

@@ -63,6 +63,9 @@ struct Stack {
 /// The initial state: trim at the start pose, perturbed uniformly (thesis §6.6.5).
 [[nodiscard]] core::StateVector initialState(const Mission& mission);
 
+/// The sim task's options: the mission's world, airframe, initial state, sensors and faults.
+[[nodiscard]] SimTask::Options simOptions(const Mission& mission);
+
 /// The true world as a fully known occupancy grid with its distance field (map: known).
 [[nodiscard]] MapPtr knownMapSnapshot(const sim::World& world);
 

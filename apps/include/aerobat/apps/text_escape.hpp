@@ -6,6 +6,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace aerobat::apps {
 
@@ -20,6 +21,9 @@ namespace aerobat::apps {
 /// `text` as one CSV field without quoting: valid UTF-8, with the field and row separators
 /// (`,`, `"`, control characters) replaced by `;` (for free-text columns such as a failure).
 [[nodiscard]] std::string csvField(std::string_view text);
+
+/// The parts of `v` with `sep` between them (tables, error messages, command lines).
+[[nodiscard]] std::string joined(const std::vector<std::string>& v, std::string_view sep);
 
 /// Call `emit(code_point, bytes)` for each code point of `text` in order: the code point and
 /// its bytes, or U+FFFD and its UTF-8 bytes for each maximal subpart of an ill-formed sequence.
