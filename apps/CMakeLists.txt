@@ -20,7 +20,7 @@ endif()
 
 # aerobat-triage RUN_DIR...: the failure class of each run (failure_triage.hpp).
 add_executable(aerobat-triage tools/triage_main.cpp)
-target_link_libraries(aerobat-triage PRIVATE aerobat_flags aerobat::app)
+target_link_libraries(aerobat-triage PRIVATE aerobat_flags aerobat::app CLI11::CLI11)
 
 # Boost.Asio (the Foxglove WebSocket server) uses std::atomic_thread_fence, which GCC's
 # ThreadSanitizer does not model and -Wtsan reports: under the tsan preset the server's files

@@ -1,7 +1,9 @@
 // aerobat-triage RUN_DIR...: the failure class of each run folder (apps/failure_triage.hpp),
 // one line each: folder, class, evidence. Folders without a summary.json are skipped; a
-// folder holding run folders (a campaign) is searched. Until `aerobat campaign` lists the
-// classes itself, this is how scripts/experiments/worlds_table.py gets them.
+// folder holding run folders (a campaign) is searched. `aerobat campaign` lists the same
+// classes in its tables; this tool classifies single runs and older campaigns.
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -35,10 +37,18 @@ void triageTree(const std::filesystem::path& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: aerobat-triage RUN_DIR...\n");
+  CLI::App app{"aerobat-triage: the failure class of each run folder (a campaign folder is searched)",
+               "aerobat-triage"};
+  std::vector<std::string> dirs;
+  app.add_option("RUN_DIR", dirs, "run or campaign folders")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "aerobat-triage: %s (usage: aerobat-triage RUN_DIR...)\n", e.what());
     return 2;
   }
-  for (int i = 1; i < argc; ++i) triageTree(argv[i]);
+  for (const auto& d : dirs) triageTree(d);
   return 0;
 }

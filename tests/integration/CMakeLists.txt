@@ -9,3 +9,8 @@ if(TARGET aerobat)
     add_dependencies(integration_${stem} aerobat)
   endforeach()
 endif()
+# aerobat-triage's command line (CLI11): exit codes and --help.
+if(TARGET aerobat-triage)
+  add_test(NAME AerobatTriage.CommandLine
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/triage_cli.sh $<TARGET_FILE:aerobat-triage>)
+endif()
