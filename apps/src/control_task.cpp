@@ -19,8 +19,10 @@ void ControlTask::step(core::TimeNs t_release_ns) {
     if (!was_holding_) {
       t_hold_ns_ = t_release_ns;
       x_hold_ = est.value.x;
+      // Only a policy that ran out leaves a turn to continue; before the first one, level.
+      hold_turn_rate_ = policies_.hadActive() ? o_.hold->entryTurnRate(x_hold_) : 0.0;
     }
-    pending_.u = o_.hold->command(t_release_ns, t_hold_ns_, x_hold_, est.value.x);
+    pending_.u = o_.hold->command(t_release_ns, t_hold_ns_, x_hold_, est.value.x, hold_turn_rate_);
     pending_.policy_seq = 0;
     pending_.holding = true;
     if (!was_holding_ && policies_.hadActive()) {

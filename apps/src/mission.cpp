@@ -193,6 +193,7 @@ Mission loadMission(const std::filesystem::path& path, const std::vector<std::st
   // it where the vehicle will be then, unless the mission says otherwise.
   if (!root.child("planner").has("latency_s")) m.nmpc.latency_s = m.task("planning").deadlineMs() / 1000.0;
   m.estimation_margin_m = root.child("planner").getNumber("estimation_margin_m", 0.0, 0.0, 2.0);
+  m.hold_turn_s = root.child("control").getNumber("hold_turn_s", 0.0, 0.0, 5.0);
   // world_texture: the mission's override of the world's wall_texture (keys it leaves out keep
   // the world's values), so `--vary world_texture.patch_fraction=…` sweeps feature scarcity.
   // Its base is the world's own texture, so the world loads first when the key is there.

@@ -6,6 +6,7 @@
 #include "aerobat/core/random.hpp"
 #include "aerobat/model/linearization.hpp"
 #include "aerobat/model/fixed_wing_dynamics.hpp"
+#include "aerobat/worlds/turn_radius.hpp"
 
 namespace aerobat::apps {
 
@@ -34,12 +35,24 @@ control::LevelFlightHold levelFlightHold(const Mission& m) {
   control::InputMatrix B;
   core::StateVector f;
   model::linearize(dynamics, m.trim.x, m.trim.u, A, B, &f);
+  // The turning hold's yaw rate bound: trim speed over the sustained-turn radius there.
+  double max_turn_rate = 0.0;
+  if (m.hold_turn_s > 0.0 && m.trim.success) {
+    const double v = m.trim.x.segment<3>(core::sx::kVel).norm();
+    try {
+      max_turn_rate = v / worlds::minTurnRadius(m.airframe, v).radius_m;
+    } catch (const core::ConfigError&) {
+      max_turn_rate = 0.0;  // the airframe cannot turn level at trim speed: the hold flies level
+    }
+  }
   return control::LevelFlightHold({.x_trim = m.trim.x,
                                    .u_trim = m.trim.u,
                                    .trim_ok = m.trim.success,
                                    .Q_diag = m.nmpc.tvlqr.Q_diag,
                                    .R_diag = m.nmpc.tvlqr.R_diag,
-                                   .limits = m.input_limits},
+                                   .limits = m.input_limits,
+                                   .turn_s = m.hold_turn_s,
+                                   .max_turn_rate = max_turn_rate},
                                   A, B, f);
 }
 

@@ -93,6 +93,48 @@ TEST(LevelFlightHold, TheServoFallbackAloneDriftsOffTheLine) {
   EXPECT_GT(fallback.cross_track_m, 1.0);
 }
 
+TEST(LevelFlightHold, TurningHoldKeepsTheEntryYawRateForHoldTurnSThenFliesStraight) {
+  const Mission level = loadMission(sourceDir() / "config/missions/hallway.yaml", {});
+  const Mission turning = loadMission(sourceDir() / "config/missions/hallway.yaml", {"control.hold_turn_s=1.0"});
+  EXPECT_DOUBLE_EQ(level.hold_turn_s, 0.0);
+  EXPECT_DOUBLE_EQ(turning.hold_turn_s, 1.0);
+  const control::LevelFlightHold level_hold = holdFor(level);
+  const control::LevelFlightHold turn_hold = holdFor(turning);
+  const model::FixedWingDynamics dynamics(turning.airframe);
+  // Entry: trim, yawing left at 0.8 rad/s (a policy that ran out in a left corner).
+  core::StateVector x0 = turning.trim.x;
+  x0.segment<3>(core::sx::kPos) = Eigen::Vector3d(5.0, -3.0, 1.5);
+  x0[core::sx::kEuler] = 0.0;      // wings level, no pitch rate: the yaw rate is r / cos(theta)
+  x0[core::sx::kOmega + 1] = 0.0;
+  x0[core::sx::kOmega + 2] = 0.8;
+  EXPECT_DOUBLE_EQ(level_hold.entryTurnRate(x0), 0.0);
+  EXPECT_NEAR(turn_hold.entryTurnRate(x0), 0.8 / std::cos(x0[core::sx::kEuler + 1]), 1e-9);
+  core::StateVector spin = x0;
+  spin[core::sx::kOmega + 2] = 50.0;  // bounded by trim speed / minimum turn radius (≈ 5 rad/s)
+  EXPECT_GT(turn_hold.entryTurnRate(spin), 1.0);
+  EXPECT_LT(turn_hold.entryTurnRate(spin), 10.0);
+  const auto fly = [&](const control::LevelFlightHold& hold, double seconds) {
+    core::StateVector x = x0;
+    const core::TimeNs dt = core::secondsToNs(0.01);
+    for (core::TimeNs t = 0; t < core::secondsToNs(seconds); t += dt) {
+      const core::InputVector u = hold.command(t, 0, x0, x, hold.entryTurnRate(x0));
+      x = model::enforceStateLimits(turning.airframe,
+                                    model::rk4Step(dynamics, x, model::clampInput(turning.airframe, u), 0.01, 4));
+    }
+    return x;
+  };
+  // After 4 s the turning hold flies straight on the heading about 0.8 rad left of the entry's;
+  // the level hold has come back to the entry heading.
+  const core::StateVector xt = fly(turn_hold, 4.0);
+  const core::StateVector xl = fly(level_hold, 4.0);
+  EXPECT_NEAR(core::wrapAngle(xt[core::sx::kEuler + 2] - turn_hold.entryTurnRate(x0)), 0.0, 0.1);
+  EXPECT_NEAR(core::wrapAngle(xl[core::sx::kEuler + 2]), 0.0, 0.1);
+  EXPECT_LT(std::abs(xt[core::sx::kEuler]), 0.1);  // level again
+  EXPECT_NEAR(xt[core::sx::kPos + 2], 1.5, 0.2);
+  // Turning left moves the vehicle to the left of the entry line (+y at yaw 0).
+  EXPECT_GT(xt[core::sx::kPos + 1] - xl[core::sx::kPos + 1], 1.0);
+}
+
 /// A constant-input policy over [t_start, t_start + 1 s] tagged with `seq`.
 PolicyPtr constantPolicy(std::uint64_t seq, core::TimeNs t_start_ns) {
   auto p = std::make_shared<control::TvlqrPolicy>();

@@ -103,6 +103,9 @@ struct Mission {
   /// the plan is made around the estimate, not the true position (default 0, off:
   /// docs/estimation.md, planner.estimation_margin_m).
   double estimation_margin_m = 0.0;
+  /// control.hold_turn_s: when a policy runs out, the hold keeps the vehicle's yaw rate this
+  /// long before it flies level and straight (control/level_flight_hold.hpp). 0 = level at once.
+  double hold_turn_s = 0.0;
   DdsOptions dds;
   FlightLogOptions flight_log;
   std::map<std::string, middleware::TaskConfig> tasks;  ///< by task name

@@ -6,7 +6,12 @@
 /// R the mission's `control:` weights), its gain solved once at construction. The reference
 /// is the straight, level line from where the vehicle was when the hold began, along its
 /// heading then, at trim speed; position and yaw errors are taken in that heading's frame, so
-/// the one gain (computed at yaw 0) serves every heading. If the LQR cannot be solved for an
+/// the one gain (computed at yaw 0) serves every heading. With `turn_s` > 0 (control.hold_turn_s)
+/// the reference first keeps turning at the yaw rate the vehicle had when the hold began (at
+/// most `max_turn_rate`) for `turn_s`, along the arc of that rate at trim speed, then goes
+/// straight along the heading it reached: a policy that runs out in a corner (the planner failed
+/// for a few cycles) leaves the vehicle turning with the corner, not flying level into its outer
+/// wall. If the LQR cannot be solved for an
 /// airframe (or there is no trim), the hold falls back to trim throttle with the surfaces
 /// servoed to their trim deflections (servoCommand).
 ///
@@ -29,6 +34,8 @@ struct LevelFlightHoldOptions {
   core::StateVector Q_diag = core::StateVector::Ones();
   core::InputVector R_diag = core::InputVector::Ones();
   InputLimits limits;
+  double turn_s = 0.0;         ///< control.hold_turn_s: keep the entry yaw rate this long (0: level at once)
+  double max_turn_rate = 0.0;  ///< rad/s: the entry yaw rate's bound (trim speed / minimum turn radius)
 };
 
 class LevelFlightHold {
@@ -37,14 +44,18 @@ class LevelFlightHold {
   LevelFlightHold(const LevelFlightHoldOptions& options, const StateMatrix& A, const InputMatrix& B,
                   const core::StateVector& f);
 
-  /// The hold's command at `t_ns` for a hold that began at `t_hold_ns` in state `x_hold`.
-  /// Falls back to servoCommand() when the gain is not available.
+  /// The hold's command at `t_ns` for a hold that began at `t_hold_ns` in state `x_hold`,
+  /// turning at `turn_rate` (rad/s, from entryTurnRate(); 0: level and straight at once) for
+  /// the options' turn_s first. Falls back to servoCommand() when the gain is not available.
   [[nodiscard]] core::InputVector command(core::TimeNs t_ns, core::TimeNs t_hold_ns, const core::StateVector& x_hold,
-                                          const core::StateVector& x) const noexcept;
+                                          const core::StateVector& x, double turn_rate = 0.0) const noexcept;
   /// The fallback: surfaces servo to the trim deflections, trim throttle, clamped.
   [[nodiscard]] core::InputVector servoCommand(const core::StateVector& x) const noexcept;
   /// Whether the LQR gain was solved (any thread after construction).
   [[nodiscard]] bool hasLqr() const noexcept { return gain_ok_; }
+  /// The reference yaw rate of a hold that began in `x_hold`: its yaw rate (from the Euler
+  /// angles and body rates), bounded by max_turn_rate; 0 when turn_s is 0.
+  [[nodiscard]] double entryTurnRate(const core::StateVector& x_hold) const noexcept;
 
  private:
   LevelFlightHoldOptions options_;
