@@ -71,6 +71,7 @@ std::shared_ptr<RecordedProblem> PlanningTask::recordedProblem(const planning::P
     rp->known_space = true;
     rp->footprint_p_W = est.x.segment<2>(core::sx::kPos);
     rp->footprint_m = o_.nmpc.known_space_footprint_m;
+    rp->dilation_m = o_.nmpc.known_space_dilation_m;
   } else {
     rp->grid = {planning_map, &planning_map->grid()};
     rp->unknown = planning_map->unknownPolicy();
@@ -107,7 +108,8 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   std::optional<mapping::DistanceField2D> known_field;
   if (o_.nmpc.known_space && !map_->grid().empty()) {
     known_field.emplace(planning::knownSpaceField(map_->grid(), est.value.x.segment<2>(core::sx::kPos),
-                                                  o_.nmpc.known_space_footprint_m));
+                                                  o_.nmpc.known_space_footprint_m,
+                                                  o_.nmpc.known_space_dilation_m));
     req.known_field = &*known_field;
   }
   if (ports_.features.connected()) {

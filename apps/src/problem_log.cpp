@@ -59,6 +59,7 @@ json problemLine(const RecordedProblem& r, int grid_id) {
   const planning::TranscriptionProblem& p = r.problem;
   json field = {{"grid", grid_id}, {"unknown", r.unknown == mapping::UnknownPolicy::kFree ? "free" : "occupied"}};
   if (r.known_space) field["footprint"] = {{"p", vec(r.footprint_p_W)}, {"m", r.footprint_m}};
+  if (r.known_space && r.dilation_m > 0.0) field["dilation_m"] = r.dilation_m;
   json line = {{"problem", r.seq},
                {"t_plan_ns", r.t_plan_ns},
                {"t_start_ns", p.t_start_ns},
@@ -154,7 +155,7 @@ struct Reader {
 
 mapping::DistanceField2D RecordedProblem::field() const {
   if (!grid) throw std::logic_error("RecordedProblem::field: no grid");
-  if (known_space) return planning::knownSpaceField(*grid, footprint_p_W, footprint_m);
+  if (known_space) return planning::knownSpaceField(*grid, footprint_p_W, footprint_m, dilation_m);
   return mapping::DistanceField2D(*grid, unknown);
 }
 
@@ -239,6 +240,7 @@ ProblemLog readProblemLog(const std::filesystem::path& path) {
         r.known_space = true;
         r.footprint_p_W = rd.vector<Eigen::Vector2d>(rd.at(f, "footprint"), "p", 0);
         r.footprint_m = rd.number(rd.at(f, "footprint"), "m");
+        if (f.contains("dilation_m")) r.dilation_m = rd.number(f, "dilation_m");
       }
       if (j.contains("warm_start")) {
         const json& w = j.at("warm_start");

@@ -1,6 +1,8 @@
 #include "aerobat/planning/known_space.hpp"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace aerobat::planning {
 
@@ -21,8 +23,40 @@ mapping::OccupancyGrid2D withVehicleFootprint(const mapping::OccupancyGrid2D& gr
   return out;
 }
 
+mapping::OccupancyGrid2D withFreeDilation(const mapping::OccupancyGrid2D& grid, double dilation_m) {
+  mapping::OccupancyGrid2D out = grid;
+  if (grid.empty() || !(dilation_m > 0.0)) return out;
+  const int r = static_cast<int>(std::floor(dilation_m / grid.resolution() + 1e-9));
+  const double r2 = (dilation_m / grid.resolution()) * (dilation_m / grid.resolution()) + 1e-9;  // cells²
+  std::vector<std::pair<int, int>> disc;
+  for (int dr = -r; dr <= r; ++dr) {
+    for (int dc = -r; dc <= r; ++dc) {
+      if (dc * dc + dr * dr <= r2) disc.emplace_back(dc, dr);
+    }
+  }
+  const auto unknown = [&](int col, int row) {
+    return grid.contains(col, row) && grid.at(col, row) == mapping::CellState::kUnknown;
+  };
+  // Stamp a disc over the unknown cells around every free cell that borders unknown space
+  // (the cells farther inside are no closer to any unknown cell).
+  for (int row = 0; row < grid.height(); ++row) {
+    for (int col = 0; col < grid.width(); ++col) {
+      if (grid.at(col, row) != mapping::CellState::kFree) continue;
+      if (!unknown(col + 1, row) && !unknown(col - 1, row) && !unknown(col, row + 1) && !unknown(col, row - 1)) continue;
+      for (const auto& [dc, dr] : disc) {
+        if (unknown(col + dc, row + dr)) out.set(col + dc, row + dr, mapping::CellState::kFree);
+      }
+    }
+  }
+  return out;
+}
+
 mapping::DistanceField2D knownSpaceField(const mapping::OccupancyGrid2D& grid, const Eigen::Vector2d& p_vehicle_W,
-                                         double footprint_m) {
+                                         double footprint_m, double free_dilation_m) {
+  if (free_dilation_m > 0.0) {
+    return mapping::DistanceField2D(withVehicleFootprint(withFreeDilation(grid, free_dilation_m), p_vehicle_W, footprint_m),
+                                    mapping::UnknownPolicy::kOccupied);
+  }
   return mapping::DistanceField2D(withVehicleFootprint(grid, p_vehicle_W, footprint_m),
                                   mapping::UnknownPolicy::kOccupied);
 }

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+
 #include "aerobat/mapping/distance_field.hpp"
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/planning/known_space.hpp"
+#include "aerobat/planning/nmpc_planner.hpp"
 
 namespace aerobat::planning {
 namespace {
@@ -149,6 +153,54 @@ TEST(KnownSpace, TheVehiclesFootprintIsFreeAndOtherUnknownCellsAreObstacles) {
   EXPECT_GT(free_unknown.distance(P(19.9, 9.6)), 1.4);
   EXPECT_LT(known.distance(P(25.0, 9.6)), 0.0);  // unknown space is inside an obstacle
   EXPECT_NEAR(known.distance(P(10.0, 9.6)), free_unknown.distance(P(10.0, 9.6)), 0.1);
+}
+
+TEST(KnownSpace, DilationFreesUnknownCellsNearSeenFreeSpaceAndKeepsTheWalls) {
+  const OccupancyGrid2D g = seenCorridor(false);  // free x in [2, 20], unknown beyond
+  const OccupancyGrid2D d = withFreeDilation(g, 1.0);
+  EXPECT_EQ(d.at(d.worldToCell(P(20.55, 9.6))), CellState::kFree);     // 0.55 m into the unknown end
+  EXPECT_EQ(d.at(d.worldToCell(P(20.95, 9.6))), CellState::kFree);     // 0.95 m
+  EXPECT_EQ(d.at(d.worldToCell(P(21.15, 9.6))), CellState::kUnknown);  // 1.15 m: beyond
+  EXPECT_EQ(d.at(d.worldToCell(P(10.0, 11.3))), CellState::kOccupied);  // a seen wall stays a wall
+  EXPECT_EQ(d.at(d.worldToCell(P(10.0, 9.6))), CellState::kFree);
+  EXPECT_EQ(d.count(CellState::kOccupied), g.count(CellState::kOccupied));
+  // Off: the grid unchanged, and knownSpaceField with dilation 0 is the field without it.
+  const OccupancyGrid2D off = withFreeDilation(g, 0.0);
+  EXPECT_TRUE(std::equal(off.cells().begin(), off.cells().end(), g.cells().begin(), g.cells().end()));
+  const mapping::DistanceField2D plain = knownSpaceField(g, P(8.0, 9.6), 0.8);
+  const mapping::DistanceField2D zero = knownSpaceField(g, P(8.0, 9.6), 0.8, 0.0);
+  for (const double x : {10.0, 19.9, 20.5, 25.0}) EXPECT_EQ(plain.distance(P(x, 9.6)), zero.distance(P(x, 9.6)));
+  // On: the unknown end is an obstacle 1 m further out, so the point just short of it has
+  // clearance where it had none; space beyond the dilation is still an obstacle.
+  const mapping::DistanceField2D dilated = knownSpaceField(g, P(8.0, 9.6), 0.8, 1.0);
+  EXPECT_LT(plain.distance(P(19.9, 9.6)), 0.15);
+  EXPECT_GT(dilated.distance(P(19.9, 9.6)), 0.9);
+  EXPECT_LT(dilated.distance(P(25.0, 9.6)), 0.0);
+}
+
+TEST(KnownSpace, DilationOpensAShadowNarrowerThanTwiceItAndNotAWideOne) {
+  // Seen free floor with two unknown strips (shadows): 1.2 m and 3 m wide.
+  OccupancyGrid2D g(200, 100, 0.1, P::Zero(), CellState::kFree);
+  fill(g, 5.0, 2.0, 6.2, 8.0, CellState::kUnknown);
+  fill(g, 12.0, 2.0, 15.0, 8.0, CellState::kUnknown);
+  const OccupancyGrid2D d = withFreeDilation(g, 1.0);
+  EXPECT_EQ(d.at(d.worldToCell(P(5.6, 5.0))), CellState::kFree);       // the narrow shadow's middle
+  EXPECT_EQ(d.at(d.worldToCell(P(13.5, 5.0))), CellState::kUnknown);   // the wide one's middle
+  EXPECT_EQ(d.at(d.worldToCell(P(12.5, 5.0))), CellState::kFree);      // its edge
+}
+
+TEST(KnownSpace, DilationIsAPlannerKeyOffByDefaultAndValidated) {
+  const core::ConfigNode control = core::ConfigNode::parse("{}", "test");
+  EXPECT_DOUBLE_EQ(NmpcOptions::fromConfig(core::ConfigNode::parse("{}", "test"), control).known_space_dilation_m, 0.0);
+  EXPECT_DOUBLE_EQ(
+      NmpcOptions::fromConfig(core::ConfigNode::parse("{known_space_dilation_m: 1}", "test"), control).known_space_dilation_m,
+      1.0);
+  try {
+    (void)NmpcOptions::fromConfig(core::ConfigNode::parse("{known_space_dilation_m: -0.5}", "test"), control);
+    FAIL() << "a negative dilation was accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("known_space_dilation_m"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -12,10 +12,10 @@
 ///   {"problem": SEQ, "t_plan_ns", "t_start_ns", "x_initial": [16], "x_final": [16],
 ///    "u_guess": [4], "guide_duration_s", "guide_p_W": [[x, y, z]…], "at_goal",
 ///    "features_W": [[x, y, z]…], "field": {"grid": ID, "unknown": "free"|"occupied",
-///    "footprint": {"p": [x, y], "m": M}}, "warm_start": {"t_start_ns", "h_s", "x": [[16]…],
+///    "footprint": {"p": [x, y], "m": M}, "dilation_m": D (only when > 0)}, "warm_start": {"t_start_ns", "h_s", "x": [[16]…],
 ///    "u": [[4]…], "xdot": [[16]…]} (absent: cold), "result": {"feasible", "iterations", "visibility"}}.
 /// Doubles are written so they read back bit-exact. The field of a problem is
-/// DistanceField2D(grid, unknown), or with `footprint` planning::knownSpaceField(grid, p, m),
+/// DistanceField2D(grid, unknown), or with `footprint` planning::knownSpaceField(grid, p, m, D),
 /// exactly as the planner built it. Replay with the mission's transcription options and
 /// airframe (loadMission(mission, set)).
 ///
@@ -45,12 +45,13 @@ struct RecordedProblem {
   core::TimeNs t_plan_ns = 0;
   planning::TranscriptionProblem problem;  ///< field null
   /// The field's source: DistanceField2D(*grid, unknown), or knownSpaceField(*grid,
-  /// footprint_p_W, footprint_m) when known_space.
+  /// footprint_p_W, footprint_m, dilation_m) when known_space.
   std::shared_ptr<const mapping::OccupancyGrid2D> grid;
   mapping::UnknownPolicy unknown = mapping::UnknownPolicy::kFree;
   bool known_space = false;
   Eigen::Vector2d footprint_p_W = Eigen::Vector2d::Zero();
   double footprint_m = 0.0;
+  double dilation_m = 0.0;  ///< planner.known_space_dilation_m (logged only when > 0)
   core::Trajectory warm_start;  ///< empty: a cold start
   bool feasible = false;
   int iterations = 0;

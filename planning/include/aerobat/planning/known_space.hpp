@@ -9,7 +9,12 @@
 /// the cells beside and behind the vehicle at launch (a 60° LIDAR fan starts at its apex), so
 /// with unknown = obstacle the start state itself would violate the constraint. Cells within
 /// `footprint_m` of the vehicle count as free: it is flying there. Farther cells keep what the
-/// sensor says.
+/// sensor says, unless `free_dilation_m` > 0 (planner.known_space_dilation_m): then unknown
+/// cells that close to a cell seen free count as free too. A narrow fan sees an open room as
+/// a wedge, with a shadow behind each pillar; unknown = obstacle then walls the vehicle into
+/// the wedge, and the turn to an exit beside it runs through cells the fan has not swept
+/// yet. Dilation lets a plan cut the wedge's edges and the shadows' near parts by that much;
+/// walls the sensor has seen stay walls.
 
 #include <Eigen/Core>
 
@@ -23,9 +28,15 @@ namespace aerobat::planning {
 [[nodiscard]] mapping::OccupancyGrid2D withVehicleFootprint(const mapping::OccupancyGrid2D& grid,
                                                             const Eigen::Vector2d& p_vehicle_W, double footprint_m);
 
+/// `grid` with the unknown cells within `dilation_m` of a known free cell set free (free and
+/// occupied cells are kept as they are).
+[[nodiscard]] mapping::OccupancyGrid2D withFreeDilation(const mapping::OccupancyGrid2D& grid, double dilation_m);
+
 /// Distance field of withVehicleFootprint(grid, ...) with unknown cells as obstacles: one
-/// cv::distanceTransform pair, O(cells) (cost: docs/benchmarks.md).
+/// cv::distanceTransform pair, O(cells) (cost: docs/benchmarks.md). With `free_dilation_m` > 0
+/// the grid is first withFreeDilation(grid, free_dilation_m) (one more distance transform).
 [[nodiscard]] mapping::DistanceField2D knownSpaceField(const mapping::OccupancyGrid2D& grid,
-                                                       const Eigen::Vector2d& p_vehicle_W, double footprint_m);
+                                                       const Eigen::Vector2d& p_vehicle_W, double footprint_m,
+                                                       double free_dilation_m = 0.0);
 
 }  // namespace aerobat::planning

@@ -110,6 +110,13 @@ struct NmpcOptions {
   /// planner.known_space_footprint_m: unknown cells this close to the vehicle count as free
   /// in the known-space field (see known_space.hpp).
   double known_space_footprint_m = 0.8;
+  /// planner.known_space_dilation_m (0: off): unknown cells within this distance of a known
+  /// free cell count as free in the known-space field (known_space.hpp, withFreeDilation).
+  /// With a 60° fan an open room is seen as a wedge with shadows behind its pillars, and with
+  /// unknown = obstacle the turn to a side exit runs through cells the fan has not swept:
+  /// every plan to it is infeasible and the vehicle flies on into the wall (docs/worlds.md,
+  /// fixing the open-room class).
+  double known_space_dilation_m = 0.0;
   /// planner.frontier_choice: how a frontier method picks its frontier. `rrt` (thesis
   /// Algorithm 3): the first frontier the RRT to the goal crosses. `cost` (default for the
   /// frontier methods): the FrontierChooser's least-cost group, with hysteresis; the RRT is
