@@ -71,7 +71,7 @@ std::shared_ptr<RecordedProblem> PlanningTask::recordedProblem(const planning::P
     rp->known_space = true;
     rp->footprint_p_W = est.x.segment<2>(core::sx::kPos);
     rp->footprint_m = o_.nmpc.known_space_footprint_m;
-    rp->dilation_m = o_.nmpc.known_space_dilation_m;
+    rp->dilation_m = o_.nmpc.knownSpaceDilation(map_->distanceField().distance(rp->footprint_p_W));
   } else {
     rp->grid = {planning_map, &planning_map->grid()};
     rp->unknown = planning_map->unknownPolicy();
@@ -107,9 +107,9 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   // within the known map), around the vehicle's position.
   std::optional<mapping::DistanceField2D> known_field;
   if (o_.nmpc.known_space && !map_->grid().empty()) {
-    known_field.emplace(planning::knownSpaceField(map_->grid(), est.value.x.segment<2>(core::sx::kPos),
-                                                  o_.nmpc.known_space_footprint_m,
-                                                  o_.nmpc.known_space_dilation_m));
+    const Eigen::Vector2d p_W = est.value.x.segment<2>(core::sx::kPos);
+    known_field.emplace(planning::knownSpaceField(map_->grid(), p_W, o_.nmpc.known_space_footprint_m,
+                                                  o_.nmpc.knownSpaceDilation(map_->distanceField().distance(p_W))));
     req.known_field = &*known_field;
   }
   if (ports_.features.connected()) {

@@ -189,12 +189,24 @@ TEST(KnownSpace, DilationOpensAShadowNarrowerThanTwiceItAndNotAWideOne) {
   EXPECT_EQ(d.at(d.worldToCell(P(12.5, 5.0))), CellState::kFree);      // its edge
 }
 
-TEST(KnownSpace, DilationIsAPlannerKeyOffByDefaultAndValidated) {
+TEST(KnownSpace, DilationIsAPlannerKeyOffByDefaultOnlyInOpenSpaceAndValidated) {
   const core::ConfigNode control = core::ConfigNode::parse("{}", "test");
   EXPECT_DOUBLE_EQ(NmpcOptions::fromConfig(core::ConfigNode::parse("{}", "test"), control).known_space_dilation_m, 0.0);
   EXPECT_DOUBLE_EQ(
       NmpcOptions::fromConfig(core::ConfigNode::parse("{known_space_dilation_m: 1}", "test"), control).known_space_dilation_m,
       1.0);
+  // Only in open space: at least known_space_dilation_open_m (2 m) from every wall seen.
+  const NmpcOptions on =
+      NmpcOptions::fromConfig(core::ConfigNode::parse("{known_space_dilation_m: 1}", "test"), control);
+  EXPECT_DOUBLE_EQ(on.known_space_dilation_open_m, 2.0);
+  EXPECT_DOUBLE_EQ(on.knownSpaceDilation(1.9), 0.0);  // a corridor up to 3.8 m wide, or near a wall
+  EXPECT_DOUBLE_EQ(on.knownSpaceDilation(2.5), 1.0);  // a room
+  const NmpcOptions everywhere = NmpcOptions::fromConfig(
+      core::ConfigNode::parse("{known_space_dilation_m: 1, known_space_dilation_open_m: 0}", "test"), control);
+  EXPECT_DOUBLE_EQ(everywhere.knownSpaceDilation(0.3), 1.0);
+  EXPECT_DOUBLE_EQ(NmpcOptions().knownSpaceDilation(10.0), 0.0);  // off by default
+  EXPECT_THROW((void)NmpcOptions::fromConfig(core::ConfigNode::parse("{known_space_dilation_open_m: -1}", "test"), control),
+               core::ConfigError);
   try {
     (void)NmpcOptions::fromConfig(core::ConfigNode::parse("{known_space_dilation_m: -0.5}", "test"), control);
     FAIL() << "a negative dilation was accepted";

@@ -117,6 +117,15 @@ struct NmpcOptions {
   /// every plan to it is infeasible and the vehicle flies on into the wall (docs/worlds.md,
   /// fixing the open-room class).
   double known_space_dilation_m = 0.0;
+  /// planner.known_space_dilation_open_m: the dilation applies only while the vehicle is at
+  /// least this far from every wall seen (open space, wider than a corridor; 0: everywhere).
+  /// In a corridor the same dilation lets a plan turn into a dead-end side branch whose
+  /// inner corner the sensor has not seen, which unknown = obstacle kept it out of.
+  double known_space_dilation_open_m = 2.0;
+  /// The dilation for a vehicle `clearance_m` from the nearest wall seen (0: none).
+  [[nodiscard]] double knownSpaceDilation(double clearance_m) const noexcept {
+    return clearance_m >= known_space_dilation_open_m ? known_space_dilation_m : 0.0;
+  }
   /// planner.frontier_choice: how a frontier method picks its frontier. `rrt` (thesis
   /// Algorithm 3): the first frontier the RRT to the goal crosses. `cost` (default for the
   /// frontier methods): the FrontierChooser's least-cost group, with hysteresis; the RRT is
