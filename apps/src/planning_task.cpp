@@ -71,7 +71,11 @@ std::shared_ptr<RecordedProblem> PlanningTask::recordedProblem(const planning::P
     rp->known_space = true;
     rp->footprint_p_W = est.x.segment<2>(core::sx::kPos);
     rp->footprint_m = o_.nmpc.known_space_footprint_m;
-    rp->dilation_m = o_.nmpc.knownSpaceDilation(map_->distanceField().distance(rp->footprint_p_W));
+    // The snapshot's field is read only when a dilation is configured: in lockstep it is built
+    // on first use, and the default flights never need it.
+    rp->dilation_m = o_.nmpc.known_space_dilation_m > 0.0
+                         ? o_.nmpc.knownSpaceDilation(map_->distanceField().distance(rp->footprint_p_W))
+                         : 0.0;
   } else {
     rp->grid = {planning_map, &planning_map->grid()};
     rp->unknown = planning_map->unknownPolicy();
@@ -108,8 +112,10 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   std::optional<mapping::DistanceField2D> known_field;
   if (o_.nmpc.known_space && !map_->grid().empty()) {
     const Eigen::Vector2d p_W = est.value.x.segment<2>(core::sx::kPos);
-    known_field.emplace(planning::knownSpaceField(map_->grid(), p_W, o_.nmpc.known_space_footprint_m,
-                                                  o_.nmpc.knownSpaceDilation(map_->distanceField().distance(p_W))));
+    const double dilation_m = o_.nmpc.known_space_dilation_m > 0.0
+                                  ? o_.nmpc.knownSpaceDilation(map_->distanceField().distance(p_W))
+                                  : 0.0;
+    known_field.emplace(planning::knownSpaceField(map_->grid(), p_W, o_.nmpc.known_space_footprint_m, dilation_m));
     req.known_field = &*known_field;
   }
   if (ports_.features.connected()) {
