@@ -419,17 +419,17 @@ Finish defineCampaign(CLI::App& app) {
   };
 }
 
-Finish defineMonitor(CLI::App& app) {
-  auto r = std::make_shared<MonitorArgs>();
+/// The DDS reader options `monitor` and `foxglove` share: --domain, --interface, --duration.
+template <typename Args>
+void addDdsReaderOptions(CLI::App& app, const std::shared_ptr<Args>& r, const std::string& interface_help) {
   addValue(app, "--domain", "N", "DDS domain (default 0)",
            [r](const std::string& v) { r->domain = toLong("--domain", v, 0, 232); });
-  addValue(
-      app, "--interface", "NAME", "network interface or address (default lo)", [r](const std::string& v) {
-        if (!dds::isValidInterfaceName(v)) {
-          throw ConfigError("--interface: '" + v + "' is not an interface name or address (e.g. lo, eth0)");
-        }
-        r->interface = v;
-      });
+  addValue(app, "--interface", "NAME", interface_help, [r](const std::string& v) {
+    if (!dds::isValidInterfaceName(v)) {
+      throw ConfigError("--interface: '" + v + "' is not an interface name or address (e.g. lo, eth0)");
+    }
+    r->interface = v;
+  });
   addValue(app, "--duration", "S", "stop after S seconds (default: at Ctrl-C)", [r](const std::string& text) {
     r->duration_s = toDouble("--duration", text);
     // Also keeps the end time (now + duration, in ns) far from overflowing.
@@ -439,6 +439,11 @@ Finish defineMonitor(CLI::App& app) {
                         " seconds; leave it out to run until Ctrl-C)");
     }
   });
+}
+
+Finish defineMonitor(CLI::App& app) {
+  auto r = std::make_shared<MonitorArgs>();
+  addDdsReaderOptions(app, r, "network interface or address (default lo)");
   addFlag(app, "monitor", "--once", "print one report and exit", r->once);
   addFlag(app, "monitor", "--json", "print JSON lines instead of the table", r->json);
   addValue(app, "--trace", "FILE", "one CSV row per received sample",
@@ -451,25 +456,9 @@ Finish defineMonitor(CLI::App& app) {
 
 Finish defineFoxglove(CLI::App& app) {
   auto r = std::make_shared<FoxgloveArgs>();
-  addValue(app, "--domain", "N", "DDS domain (default 0)",
-           [r](const std::string& v) { r->domain = toLong("--domain", v, 0, 232); });
-  addValue(
-      app, "--interface", "NAME", "DDS network interface or address (default lo)", [r](const std::string& v) {
-        if (!dds::isValidInterfaceName(v)) {
-          throw ConfigError("--interface: '" + v + "' is not an interface name or address (e.g. lo, eth0)");
-        }
-        r->interface = v;
-      });
+  addDdsReaderOptions(app, r, "DDS network interface or address (default lo)");
   addValue(app, "--port", "P", "WebSocket port on 127.0.0.1 (default 8765; 0: any free port)",
            [r](const std::string& v) { r->port = toLong("--port", v, 0, 65535); });
-  addValue(app, "--duration", "S", "stop after S seconds (default: at Ctrl-C)", [r](const std::string& text) {
-    r->duration_s = toDouble("--duration", text);
-    if (!(r->duration_s > 0.0 && r->duration_s <= kMaxMonitorDurationS)) {
-      throw ConfigError("--duration: '" + text + "' is not allowed (allowed: more than 0 up to " +
-                        std::to_string(static_cast<long>(kMaxMonitorDurationS)) +
-                        " seconds; leave it out to run until Ctrl-C)");
-    }
-  });
   return [r](const Rest& rest) -> CommandLine {
     if (!rest.empty()) unknownFlag("foxglove", rest.front());
     return *r;
