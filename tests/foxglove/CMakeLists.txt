@@ -7,6 +7,11 @@ aerobat_add_test_dir(foxglove LIBS aerobat::app)
 # The Beast client's Asio uses std::atomic_thread_fence, which -Wtsan reports (apps/CMakeLists.txt).
 if(AEROBAT_SANITIZER STREQUAL "tsan")
   set_source_files_properties(foxglove_server_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-tsan")
+elseif(AEROBAT_SANITIZER STREQUAL "asan" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 with ASan's instrumentation reports boost::optional in Beast's response parser
+  # (the client's side, basic_parser.hpp) as maybe-uninitialized: a false positive in the
+  # library's inlined code that stopped `make asan` here.
+  set_source_files_properties(foxglove_server_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 endif()
 
 add_test(NAME FoxgloveNodeClient.SeesTheFlightLive
