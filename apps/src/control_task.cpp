@@ -1,5 +1,7 @@
 #include "aerobat/apps/control_task.hpp"
 
+#include <cmath>
+
 namespace aerobat::apps {
 
 ControlTask::ControlTask(const middleware::TaskConfig& config, Options options, Ports ports)
@@ -19,10 +21,15 @@ void ControlTask::step(core::TimeNs t_release_ns) {
     if (!was_holding_) {
       t_hold_ns_ = t_release_ns;
       x_hold_ = est.value.x;
-      // Only a policy that ran out leaves a turn to continue; before the first one, level.
-      hold_turn_rate_ = policies_.hadActive() ? o_.hold->entryTurnRate(x_hold_) : 0.0;
+      // Only a policy that ran out leaves a turn to make; before the first one, level.
+      hold_turn_ = {};
+      if (const control::TvlqrPolicy* last = policies_.lastActive()) {
+        hold_turn_ = std::isfinite(last->exit_heading_rad)
+                         ? o_.hold->turnTo(x_hold_, last->exit_heading_rad)
+                             : control::HoldTurn{o_.hold->entryTurnRate(x_hold_), o_.hold->options().turn_s};
+      }
     }
-    pending_.u = o_.hold->command(t_release_ns, t_hold_ns_, x_hold_, est.value.x, hold_turn_rate_);
+    pending_.u = o_.hold->command(t_release_ns, t_hold_ns_, x_hold_, est.value.x, hold_turn_);
     pending_.policy_seq = 0;
     pending_.holding = true;
     if (!was_holding_ && policies_.hadActive()) {

@@ -58,7 +58,7 @@ void writeTrajectoryRow(std::ostream& f, const TruthSample& t, const EstimateMsg
 void writePlansHeader(std::ostream& f) {
   f << "t,seq,feasible,start_x,start_y,start_z,horizon_rule,horizon_x,horizon_y,horizon_z,horizon_speed_mps,"
        "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure,seed,"
-       "features,visibility_first_feasible,visibility,visibility_iterations\n";
+       "features,visibility_first_feasible,visibility,visibility_iterations,recovery,exit_heading\n";
 }
 
 void writePlanRow(std::ostream& f, const PlanRecord& pr) {
@@ -69,7 +69,9 @@ void writePlanRow(std::ostream& f, const PlanRecord& pr) {
     << (pr.rrt_reused ? 1 : 0) << "," << pr.rrt_ms << "," << pr.solve_ms << "," << pr.cycle_ms << ","
     << pr.iterations << "," << pr.max_defect << "," << pr.max_obstacle_violation_m << "," << failure << ","
     << pr.seed << "," << pr.features << "," << pr.visibility_first_feasible << "," << pr.visibility << ","
-    << pr.visibility_iterations << "\n";
+    << pr.visibility_iterations << "," << (pr.recovery ? 1 : 0) << ",";
+  if (std::isfinite(pr.exit_heading_rad)) f << pr.exit_heading_rad;
+  f << "\n";
 }
 
 void writeEventLine(std::ostream& f, const core::Event& e) {

@@ -1,5 +1,6 @@
 #include "aerobat/apps/planning_task.hpp"
 
+#include <limits>
 #include <optional>
 
 #include "aerobat/apps/problem_log.hpp"
@@ -48,6 +49,8 @@ std::shared_ptr<PlanRecord> PlanningTask::record(const planning::PlanResult& res
   rec->iterations = result.transcription.iterations;
   if (result.transcription.al_rounds > 0) rec->seed = result.transcription.warm_started ? "warm" : "cold";
   rec->failure = result.failure;
+  rec->recovery = result.recovery;
+  rec->exit_heading_rad = result.feasible ? result.policy.exit_heading_rad : std::numeric_limits<double>::quiet_NaN();
   rec->features = result.transcription.features;
   rec->visibility_first_feasible = result.transcription.visibility_first_feasible;
   rec->visibility = result.transcription.visibility;

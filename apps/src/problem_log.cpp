@@ -72,6 +72,7 @@ json problemLine(const RecordedProblem& r, int grid_id) {
                {"features_W", points(p.features_W)},
                {"field", field},
                {"result", {{"feasible", r.feasible}, {"iterations", r.iterations}, {"visibility", r.visibility}}}};
+  if (p.final_box) line["final_box"] = vec(*p.final_box);  // a recovery cycle's box
   if (!r.warm_start.empty()) {
     json xs = json::array(), us = json::array(), xds = json::array();
     for (const auto& x : r.warm_start.x) xs.push_back(vec(x));
@@ -229,6 +230,7 @@ ProblemLog readProblemLog(const std::filesystem::path& path) {
       p.guide_p_W = rd.points(j, "guide_p_W");
       p.at_goal = rd.at(j, "at_goal").get<bool>();
       p.features_W = rd.points(j, "features_W");
+      if (j.contains("final_box")) p.final_box = rd.vector<planning::StateBox>(j, "final_box", 0);
       const json& f = rd.at(j, "field");
       const auto g = grids.find(rd.at(f, "grid").get<int>());
       if (g == grids.end()) rd.fail("field names a grid not defined before it");

@@ -35,9 +35,9 @@ control::LevelFlightHold levelFlightHold(const Mission& m) {
   control::InputMatrix B;
   core::StateVector f;
   model::linearize(dynamics, m.trim.x, m.trim.u, A, B, &f);
-  // The turning hold's yaw rate bound: trim speed over the sustained-turn radius there.
+  // The turning holds' yaw rate bound: trim speed over the sustained-turn radius there.
   double max_turn_rate = 0.0;
-  if (m.hold_turn_s > 0.0 && m.trim.success) {
+  if ((m.hold_turn_s > 0.0 || m.nmpc.exit.clear_m > 0.0) && m.trim.success) {
     const double v = m.trim.x.segment<3>(core::sx::kVel).norm();
     try {
       max_turn_rate = v / worlds::minTurnRadius(m.airframe, v).radius_m;

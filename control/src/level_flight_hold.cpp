@@ -38,15 +38,23 @@ double LevelFlightHold::entryTurnRate(const core::StateVector& x_hold) const noe
   return std::clamp(psi_dot, -options_.max_turn_rate, options_.max_turn_rate);
 }
 
+HoldTurn LevelFlightHold::turnTo(const core::StateVector& x_hold, double heading_rad) const noexcept {
+  if (!std::isfinite(heading_rad) || !(options_.max_turn_rate > 0.0)) return {};
+  const double dpsi = core::wrapAngle(heading_rad - x_hold[core::sx::kEuler + 2]);
+  if (!std::isfinite(dpsi) || dpsi == 0.0) return {};
+  return {std::copysign(options_.max_turn_rate, dpsi), std::abs(dpsi) / options_.max_turn_rate};
+}
+
 core::InputVector LevelFlightHold::command(core::TimeNs t_ns, core::TimeNs t_hold_ns, const core::StateVector& x_hold,
-                                           const core::StateVector& x, double turn_rate) const noexcept {
+                                           const core::StateVector& x, const HoldTurn& turn) const noexcept {
   if (!gain_ok_) return servoCommand(x);
   const double yaw0 = x_hold[core::sx::kEuler + 2];
   const double dt_s = core::nsToSeconds(t_ns - t_hold_ns);
   // Reference: trim, from the hold's start position along its heading; with a turn, first along
-  // the arc of the entry yaw rate for turn_s, then straight on the heading reached.
-  const double rate = std::isfinite(turn_rate) ? std::clamp(turn_rate, -options_.max_turn_rate, options_.max_turn_rate) : 0.0;
-  const double t_turn = rate != 0.0 ? std::min(dt_s, options_.turn_s) : 0.0;
+  // the arc of the turn's yaw rate for its duration, then straight on the heading reached.
+  const double rate = std::isfinite(turn.rate) ? std::clamp(turn.rate, -options_.max_turn_rate, options_.max_turn_rate) : 0.0;
+  const double turn_s = std::isfinite(turn.duration_s) ? std::max(turn.duration_s, 0.0) : 0.0;
+  const double t_turn = rate != 0.0 ? std::min(dt_s, turn_s) : 0.0;
   const double yaw = t_turn > 0.0 ? yaw0 + rate * t_turn : yaw0;
   Eigen::Vector3d p_ref = x_hold.segment<3>(core::sx::kPos);
   if (t_turn > 0.0) {

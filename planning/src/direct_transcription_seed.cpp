@@ -140,8 +140,10 @@ bool prepareSolve(const SeedContext& ctx, const TranscriptionProblem& problem, c
     return false;
   }
   x_final = unwrapToward(problem.x_final, problem.x_initial);
-  return makeBounds(ctx, problem.x_initial, x_final,
-                    problem.at_goal ? ctx.options.goal_box : ctx.options.final_box, bounds, message);
+  const StateBox& box = problem.final_box ? *problem.final_box
+                        : problem.at_goal   ? ctx.options.goal_box
+                                            : ctx.options.final_box;
+  return makeBounds(ctx, problem.x_initial, x_final, box, bounds, message);
 }
 
 void coldSeed(const SeedContext& ctx, const TranscriptionProblem& problem, const core::StateVector& x_final,

@@ -93,6 +93,10 @@ NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core:
   o.latency_s = planner.getNumber("latency_s", d.latency_s, 0.0, 10.0);
   o.reuse_rrt_path = planner.get<bool>("reuse_rrt_path", d.reuse_rrt_path);
   o.altitude_band = planner.get<bool>("altitude_band", d.altitude_band);
+  o.recovery = planner.get<bool>("recovery", d.recovery);
+  o.recovery_final_box = readStateBox(planner, "recovery_final_box", d.recovery_final_box);
+  o.exit.clear_m = planner.getNumber("exit_clear_m", d.exit.clear_m, 0.0, 50.0);
+  o.exit.max_turn_rad = planner.getNumber("exit_max_turn_rad", d.exit.max_turn_rad, 0.0, 3.1416);
   const bool frontier_method = o.geometry.horizon.method != HorizonMethod::kTime;
   o.known_space = planner.get<bool>("known_space", frontier_method);
   const std::string choice = planner.getEnum("frontier_choice", frontier_method ? "cost" : "rrt", {"rrt", "cost"});
@@ -113,7 +117,14 @@ std::string NmpcOptions::describe() const {
      << " s, control period " << control_period_s << " s, RRT path reuse " << (reuse_rrt_path ? "on" : "off")
      << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", known space " << (known_space ? "on" : "off") << " (footprint " << known_space_footprint_m << " m, dilation " << known_space_dilation_m << " m beyond " << known_space_dilation_open_m << " m of walls)"
      << ", frontier choice " << (frontier_cost_choice ? "cost" : "rrt")
-     << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
+     << ", recovery " << (recovery ? "box " + formatStateBox(recovery_final_box) : std::string("off"))
+     << ", exit heading ";
+  if (exit.clear_m > 0.0) {
+    os << exit.clear_m << " m clear within " << exit.max_turn_rad << " rad";
+  } else {
+    os << "off";
+  }
+  os << ", altitude band " << (altitude_band ? "on" : "off") << ", goal tolerance " << goal_tolerance_m << " m\n";
   return os.str();
 }
 
@@ -379,6 +390,11 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   problem.u_guess = trimAt(res.horizon.v_W.norm()).u;
   problem.field = obstacleField(request);
   problem.at_goal = res.horizon.rule == HorizonRule::kGoal;
+  if (options_.recovery && prev != nullptr && !prev->feasible) {
+    const StateBox& base = problem.at_goal ? transcription_->options().goal_box : transcription_->options().final_box;
+    problem.final_box = base.cwiseMax(options_.recovery_final_box);
+    res.recovery = true;
+  }
   if (request.features) problem.features_W = *request.features;  // used when visibility is on
   const int n = transcription_->options().knots;
   // Cold-start guide: the path up to the horizon's time on it. A frontier midpoint lies off the
@@ -404,6 +420,13 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   res.timings.tvlqr_ms = phase.ms();
   if (!gains.ok) return done("tvlqr: Riccati integration diverged");
   res.policy = std::move(gains.policy);
+  // The heading a hold after this policy turns to (planner.exit_clear_m > 0): from the plan's end,
+  // in the RRT's field (unknown = free: a plan to a frontier ends where known space ends, and
+  // in known space alone every ray from there is short; measured, docs/usage.md).
+  const core::StateVector& x_end = res.trajectory.x.back();
+  res.policy.exit_heading_rad = exitHeading(request.map->distanceField(), x_end.segment<2>(core::sx::kPos),
+                                            x_end[core::sx::kEuler + 2],
+                                            transcription_->options().obstacle_radius_m, options_.exit);
   res.feasible = true;
   return done("");
 }

@@ -6,9 +6,7 @@
 
 namespace aerobat::planning {
 
-namespace {
-
-StateBox readBox(const core::ConfigNode& node, const std::string& key, const StateBox& fallback) {
+StateBox readStateBox(const core::ConfigNode& node, const std::string& key, const StateBox& fallback) {
   const std::vector<double> def(fallback.data(), fallback.data() + core::kStateDim);
   const std::vector<double> v = node.getNumbers(key, def, core::kStateDim);
   StateBox b;
@@ -23,14 +21,12 @@ StateBox readBox(const core::ConfigNode& node, const std::string& key, const Sta
   return b;
 }
 
-std::string formatBox(const StateBox& b) {
+std::string formatStateBox(const StateBox& b) {
   const Eigen::IOFormat row(Eigen::StreamPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
   std::ostringstream os;
   os << b.transpose().format(row);
   return os.str();
 }
-
-}  // namespace
 
 const char* linearSolverName(TranscriptionLinearSolver s) noexcept {
   switch (s) {
@@ -54,9 +50,9 @@ TranscriptionOptions TranscriptionOptions::fromConfig(const core::ConfigNode& pl
     os << "value " << o.h_max_s << " must not be below h_min_s (" << o.h_min_s << ")";
     planner.fail("h_max_s", os.str());
   }
-  o.final_box = readBox(planner, "final_box", d.final_box);
-  o.goal_box = readBox(planner, "goal_final_box", d.goal_box);
-  o.initial_box = readBox(planner, "initial_box", d.initial_box);
+  o.final_box = readStateBox(planner, "final_box", d.final_box);
+  o.goal_box = readStateBox(planner, "goal_final_box", d.goal_box);
+  o.initial_box = readStateBox(planner, "initial_box", d.initial_box);
   o.obstacle_radius_m = planner.getNumber("obstacle_radius_m", d.obstacle_radius_m, 0.0, 10.0);
   o.floor_m = planner.getNumber("floor_m", d.floor_m, -1e4, 1e4);
   o.ceiling_m = planner.getNumber("ceiling_m", d.ceiling_m, -1e4, 1e4);
@@ -98,7 +94,7 @@ void TranscriptionOptions::validate() const {
 std::string TranscriptionOptions::describe() const {
   std::ostringstream os;
   os << "transcription: Hermite-Simpson, N " << knots << ", h in [" << h_min_s << ", " << h_max_s << "] s\n"
-     << "  final box " << formatBox(final_box) << "\n  goal box " << formatBox(goal_box) << "\n  initial box " << formatBox(initial_box) << "\n"
+     << "  final box " << formatStateBox(final_box) << "\n  goal box " << formatStateBox(goal_box) << "\n  initial box " << formatStateBox(initial_box) << "\n"
      << "  obstacle radius ";
   if (obstacle_radius_m > 0.0) {
     os << obstacle_radius_m << " m";

@@ -4,6 +4,7 @@
 // between policies that arrive before their start, through its typed ports.
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -135,6 +136,43 @@ TEST(LevelFlightHold, TurningHoldKeepsTheEntryYawRateForHoldTurnSThenFliesStraig
   EXPECT_GT(xt[core::sx::kPos + 1] - xl[core::sx::kPos + 1], 1.0);
 }
 
+TEST(LevelFlightHold, TurnToTheExitHeadingGoesTheShorterWayThenFliesStraight) {
+  const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {"planner.exit_clear_m=5"});
+  const Mission off = loadMission(sourceDir() / "config/missions/hallway.yaml", {});
+  EXPECT_DOUBLE_EQ(m.nmpc.exit.clear_m, 5.0);
+  EXPECT_DOUBLE_EQ(off.nmpc.exit.clear_m, 0.0);  // off by default: the hold as before, no turn rate
+  EXPECT_DOUBLE_EQ(holdFor(off).options().max_turn_rate, 0.0);
+  EXPECT_DOUBLE_EQ(holdFor(off).turnTo(m.trim.x, 1.0).rate, 0.0);
+  const control::LevelFlightHold hold = holdFor(m);
+  ASSERT_TRUE(hold.hasLqr());
+  ASSERT_GT(hold.options().max_turn_rate, 0.5);
+  core::StateVector x0 = m.trim.x;
+  x0.segment<3>(core::sx::kPos) = Eigen::Vector3d(5.0, -3.0, 1.5);
+  x0[core::sx::kEuler + 2] = 0.0;
+  const control::HoldTurn left = hold.turnTo(x0, 1.0);
+  EXPECT_DOUBLE_EQ(left.rate, hold.options().max_turn_rate);
+  EXPECT_NEAR(left.duration_s * left.rate, 1.0, 1e-12);
+  core::StateVector across = x0;
+  across[core::sx::kEuler + 2] = 3.0;
+  const control::HoldTurn short_way = hold.turnTo(across, -3.0);  // +0.28 rad through ±π
+  EXPECT_GT(short_way.rate, 0.0);
+  EXPECT_NEAR(short_way.duration_s * short_way.rate, 2.0 * 3.14159265358979 - 6.0, 1e-9);
+  EXPECT_DOUBLE_EQ(hold.turnTo(x0, std::nan("")).rate, 0.0);
+  EXPECT_DOUBLE_EQ(hold.turnTo(x0, 0.0).rate, 0.0);
+
+  const model::FixedWingDynamics dynamics(m.airframe);
+  core::StateVector x = x0;
+  const core::TimeNs dt = core::secondsToNs(0.01);
+  for (core::TimeNs t = 0; t < core::secondsToNs(4.0); t += dt) {
+    const core::InputVector u = hold.command(t, 0, x0, x, left);
+    x = model::enforceStateLimits(m.airframe, model::rk4Step(dynamics, x, model::clampInput(m.airframe, u), 0.01, 4));
+  }
+  EXPECT_NEAR(core::wrapAngle(x[core::sx::kEuler + 2] - 1.0), 0.0, 0.1);
+  EXPECT_LT(std::abs(x[core::sx::kEuler]), 0.1);
+  EXPECT_NEAR(x[core::sx::kPos + 2], 1.5, 0.2);
+  EXPECT_GT(x[core::sx::kPos + 1] - x0[core::sx::kPos + 1], 1.0);  // left of the entry line
+}
+
 /// A constant-input policy over [t_start, t_start + 1 s] tagged with `seq`.
 PolicyPtr constantPolicy(std::uint64_t seq, core::TimeNs t_start_ns) {
   auto p = std::make_shared<control::TvlqrPolicy>();
@@ -154,25 +192,35 @@ PolicyPtr constantPolicy(std::uint64_t seq, core::TimeNs t_start_ns) {
   return p;
 }
 
+/// A control task on its own channels, wired as the stack wires it, with the vehicle at trim.
+struct ControlRig {
+  std::unique_ptr<Channels> ch = std::make_unique<Channels>();
+  Wiring w;
+  std::unique_ptr<ControlTask> control;
+  ControlRig(const Mission& m, std::shared_ptr<const control::LevelFlightHold> hold) {
+    w.task(m.task("control"));
+    control = std::make_unique<ControlTask>(m.task("control"),
+                                            ControlTask::Options{.input_limits = m.input_limits, .hold = std::move(hold)},
+                                            ControlTask::Ports{.estimate = w.reader(ch->estimate_to_control, "control"),
+                                                               .policy = w.reader(ch->policy, "control"),
+                                                               .command = w.writer(ch->command, "control"),
+                                                               .log = w.writer(ch->command_log, "control"),
+                                                               .events = w.writer(ch->control_events, "control")});
+    EstimateMsg est;
+    est.valid = true;
+    est.x = m.trim.x;
+    ch->estimate_to_control.box.write(est);
+  }
+};
+
 TEST(ControlTask, APolicyArrivingBeforeThePreviousOneStartedDoesNotDisplaceIt) {
   // Real-time timing: each plan is published milliseconds after its 5 Hz release, starting at
   // release + latency rounded up to the previous plan's knots, i.e. after the next plan has
   // arrived (docs/benchmarks.md, timing in the test harness).
   const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {});
-  auto ch = std::make_unique<Channels>();
-  Wiring w;
-  w.task(m.task("control"));
-  ControlTask control(m.task("control"),
-                      {.input_limits = m.input_limits, .hold = std::make_shared<const control::LevelFlightHold>(holdFor(m))},
-                      {.estimate = w.reader(ch->estimate_to_control, "control"),
-                       .policy = w.reader(ch->policy, "control"),
-                       .command = w.writer(ch->command, "control"),
-                       .log = w.writer(ch->command_log, "control"),
-                       .events = w.writer(ch->control_events, "control")});
-  EstimateMsg est;
-  est.valid = true;
-  est.x = m.trim.x;
-  ch->estimate_to_control.box.write(est);
+  ControlRig rig(m, std::make_shared<const control::LevelFlightHold>(holdFor(m)));
+  ControlTask& control = *rig.control;
+  Channels* ch = rig.ch.get();
   const auto ms = [](double v) { return static_cast<core::TimeNs>(v * 1e6); };
   auto stepAt = [&](double t_ms) {
     control.step(ms(t_ms));
@@ -198,6 +246,36 @@ TEST(ControlTask, APolicyArrivingBeforeThePreviousOneStartedDoesNotDisplaceIt) {
   const CommandMsg held = stepAt(1800);
   EXPECT_TRUE(held.holding);
   EXPECT_EQ(held.policy_seq, 0U);
+}
+
+TEST(ControlTask, AHoldAfterAPolicyWithAnExitHeadingTurnsToIt) {
+  const Mission m = loadMission(sourceDir() / "config/missions/hallway.yaml", {"planner.exit_clear_m=5"});
+  const auto hold = std::make_shared<const control::LevelFlightHold>(holdFor(m));
+  // The hold's command 0.3 s after policy 1 ran out, for a policy with or without an exit heading.
+  const auto heldCommand = [&](double exit_heading) {
+    ControlRig rig(m, hold);
+    ControlTask& control = *rig.control;
+    Channels* ch = rig.ch.get();
+    auto p = std::const_pointer_cast<control::TvlqrPolicy>(constantPolicy(1, 0));
+    p->exit_heading_rad = exit_heading;
+    ch->policy.box.write(p);
+    control.step(0);
+    control.commit(0);
+    // Policy 1 covers [0, 1 s]; the hold begins at 1.5 s on the vehicle's state (the reference
+    // starts there whatever the turn), and 0.3 s later its reference has turned or not.
+    CommandMsg c;
+    for (const double t_s : {1.5, 1.8}) {
+      control.step(core::secondsToNs(t_s));
+      control.commit(core::secondsToNs(t_s));
+      EXPECT_TRUE(ch->command.box.tryRead(c));
+      EXPECT_TRUE(c.holding);
+    }
+    return c.u;
+  };
+  const core::InputVector straight = heldCommand(std::nan(""));
+  const core::InputVector turning = heldCommand(1.2);
+  EXPECT_GT((turning - straight).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_EQ(heldCommand(m.trim.x[core::sx::kEuler + 2]), straight);  // already on it
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "aerobat/mapping/frontier_search.hpp"
 #include "aerobat/mapping/map_snapshot.hpp"
+#include "aerobat/core/rotation.hpp"
 #include "aerobat/model/integrator.hpp"
 #include "aerobat/planning/known_space.hpp"
 #include "stepping_clock.hpp"
@@ -120,6 +121,59 @@ TEST_F(NmpcPlannerTest, CornerCycleIsFeasibleAndClearOfWalls) {
   ASSERT_TRUE(r.feasible) << r.failure;
   EXPECT_GE(minClearance(r.trajectory),
             planner.options().transcription.obstacle_radius_m - planner.options().transcription.obstacle_tolerance_m);
+}
+
+TEST_F(NmpcPlannerTest, ACycleAfterAnInfeasibleOnePosesTheRecoveryBox) {
+  NmpcOptions on = deterministicOptions();
+  on.recovery = true;
+  NmpcPlanner planner(airframe_, on, 13);
+  const PlanResult first = planner.plan(request({2.5, 2.5, 1.5}, 0.0));
+  ASSERT_TRUE(first.feasible) << first.failure;
+  EXPECT_FALSE(first.recovery);
+  EXPECT_FALSE(first.problem.final_box.has_value());
+
+  // The same cycle after a rejected one (as a planner_infeasible fault leaves it): the recovery
+  // box, componentwise the larger of it and the thesis box.
+  PlanResult rejected = first;
+  rejected.feasible = false;
+  PlanRequest req = request({2.5, 2.5, 1.5}, 0.0, core::secondsToNs(0.2));
+  req.previous = &rejected;
+  const PlanResult next = planner.plan(req);
+  EXPECT_TRUE(next.recovery);
+  ASSERT_TRUE(next.problem.final_box.has_value());
+  const StateBox expected = planner.options().transcription.final_box.cwiseMax(planner.options().recovery_final_box);
+  EXPECT_EQ(*next.problem.final_box, expected);
+  EXPECT_GT((*next.problem.final_box)[0], planner.options().transcription.final_box[0]);
+  ASSERT_TRUE(next.feasible) << next.failure;
+  const core::StateVector dN = next.trajectory.x.back() - next.x_final;
+  for (int i = 0; i < core::kStateDim; ++i) EXPECT_LE(std::abs(dN[i]), expected[i] + 1e-3) << "component " << i;
+
+  // planner.recovery false (the default): the thesis box after the rejected cycle too.
+  NmpcPlanner thesis(airframe_, deterministicOptions(), 13);
+  (void)thesis.plan(request({2.5, 2.5, 1.5}, 0.0));
+  const PlanResult plain = thesis.plan(req);
+  EXPECT_FALSE(plain.recovery);
+  EXPECT_FALSE(plain.problem.final_box.has_value());
+}
+
+TEST_F(NmpcPlannerTest, PoliciesCarryTheClearestExitHeadingFromTheirEnd) {
+  NmpcOptions on = deterministicOptions();
+  on.exit.clear_m = 5.0;
+  NmpcPlanner planner(airframe_, on, 14);
+  const PlanResult r = planner.plan(request({11.0, 2.5, 1.5}, 0.0));
+  ASSERT_TRUE(r.feasible) << r.failure;
+  const double h = r.policy.exit_heading_rad;
+  ASSERT_TRUE(std::isfinite(h));
+  // The ray along it is clear for exit_clear_m from the plan's end.
+  const core::StateVector& x_end = r.trajectory.x.back();
+  const double radius = planner.options().transcription.obstacle_radius_m;
+  EXPECT_GE(freeRayLength(map_->distanceField(), x_end.segment<2>(sx::kPos), h, radius, 5.0, 0.1), 5.0);
+  EXPECT_LE(std::abs(core::wrapAngle(h - x_end[sx::kEuler + 2])), planner.options().exit.max_turn_rad + 1e-9);
+
+  NmpcPlanner none(airframe_, deterministicOptions(), 14);  // exit_clear_m 0, the default
+  const PlanResult n = none.plan(request({11.0, 2.5, 1.5}, 0.0));
+  ASSERT_TRUE(n.feasible) << n.failure;
+  EXPECT_TRUE(std::isnan(n.policy.exit_heading_rad));
 }
 
 TEST_F(NmpcPlannerTest, SameSeedAndInputsGiveIdenticalCycles) {

@@ -3,8 +3,9 @@
 /// The `control` task (thesis §4.4): u = K(t)(x − x0(t)) + u0(t) from the newest TVLQR policy
 /// whose start time has come (control::PolicySwitcher), clamped to the input limits. Without a
 /// valid policy it flies control::LevelFlightHold and raises a no_policy event once per entry
-/// into that mode after a policy ran out; a hold after a policy ran out keeps its yaw rate for
-/// control.hold_turn_s (LevelFlightHold), a hold before the first policy flies level.
+/// into that mode after a policy ran out. A hold after a policy ran out turns to that policy's
+/// exit heading when it carries one (planner.exit_clear_m > 0), else keeps its yaw rate for
+/// control.hold_turn_s (LevelFlightHold); a hold before the first policy flies level.
 
 #include <memory>
 
@@ -42,7 +43,7 @@ class ControlTask final : public middleware::Task {
   bool was_holding_ = false;
   core::TimeNs t_hold_ns_ = 0;
   core::StateVector x_hold_ = core::StateVector::Zero();
-  double hold_turn_rate_ = 0.0;  ///< the hold's yaw rate (LevelFlightHold::entryTurnRate), rad/s
+  control::HoldTurn hold_turn_;  ///< the hold's turn (entry yaw rate or toward the exit heading)
   std::uint64_t seq_ = 0, cycle_ = 0;
 };
 

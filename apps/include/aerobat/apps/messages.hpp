@@ -78,6 +78,8 @@ struct PlanRecord {
   int iterations = 0;               ///< transcription solver iterations
   std::string seed;                 ///< "warm" (the previous plan), "cold" (the RRT guide), "" (no solve)
   std::string failure;              ///< why the cycle was infeasible (empty when feasible)
+  bool recovery = false;            ///< the transcription posed the recovery box (planner.recovery)
+  double exit_heading_rad = 0.0;    ///< the policy's exit heading (NaN: none or no policy)
   /// The visibility cost (when on): features in the problem, Σ_k Σ_i σ of the first feasible
   /// iterate and of the plan, and the iterations spent on the cost.
   int features = 0;

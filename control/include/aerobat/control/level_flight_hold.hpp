@@ -11,7 +11,9 @@
 /// most `max_turn_rate`) for `turn_s`, along the arc of that rate at trim speed, then goes
 /// straight along the heading it reached: a policy that runs out in a corner (the planner failed
 /// for a few cycles) leaves the vehicle turning with the corner, not flying level into its outer
-/// wall. If the LQR cannot be solved for an
+/// wall. A hold after a policy that carries an exit heading (TvlqrPolicy::exit_heading_rad, the
+/// clearest heading from the plan's end that the planner found in its map, planner.exit_clear_m)
+/// instead turns toward that heading at `max_turn_rate`, then goes straight along it (turnTo()). If the LQR cannot be solved for an
 /// airframe (or there is no trim), the hold falls back to trim throttle with the surfaces
 /// servoed to their trim deflections (servoCommand).
 ///
@@ -26,6 +28,12 @@
 
 namespace aerobat::control {
 
+/// A hold's turn: the reference turns at `rate` (rad/s) for `duration_s`, then goes straight.
+struct HoldTurn {
+  double rate = 0.0;
+  double duration_s = 0.0;
+};
+
 /// Level trim and the weights of the hold.
 struct LevelFlightHoldOptions {
   core::StateVector x_trim = core::StateVector::Zero();  ///< level trim at yaw 0
@@ -35,7 +43,7 @@ struct LevelFlightHoldOptions {
   core::InputVector R_diag = core::InputVector::Ones();
   InputLimits limits;
   double turn_s = 0.0;         ///< control.hold_turn_s: keep the entry yaw rate this long (0: level at once)
-  double max_turn_rate = 0.0;  ///< rad/s: the entry yaw rate's bound (trim speed / minimum turn radius)
+  double max_turn_rate = 0.0;  ///< rad/s: the hold's yaw rate bound (trim speed / minimum turn radius)
 };
 
 class LevelFlightHold {
@@ -48,14 +56,24 @@ class LevelFlightHold {
   /// turning at `turn_rate` (rad/s, from entryTurnRate(); 0: level and straight at once) for
   /// the options' turn_s first. Falls back to servoCommand() when the gain is not available.
   [[nodiscard]] core::InputVector command(core::TimeNs t_ns, core::TimeNs t_hold_ns, const core::StateVector& x_hold,
-                                          const core::StateVector& x, double turn_rate = 0.0) const noexcept;
+                                          const core::StateVector& x, double turn_rate = 0.0) const noexcept {
+    return command(t_ns, t_hold_ns, x_hold, x, HoldTurn{turn_rate, options_.turn_s});
+  }
+  /// The same for an explicit turn (entryTurn(), turnTo()): the rate is bounded by max_turn_rate.
+  [[nodiscard]] core::InputVector command(core::TimeNs t_ns, core::TimeNs t_hold_ns, const core::StateVector& x_hold,
+                                          const core::StateVector& x, const HoldTurn& turn) const noexcept;
   /// The fallback: surfaces servo to the trim deflections, trim throttle, clamped.
   [[nodiscard]] core::InputVector servoCommand(const core::StateVector& x) const noexcept;
+  [[nodiscard]] const LevelFlightHoldOptions& options() const noexcept { return options_; }
   /// Whether the LQR gain was solved (any thread after construction).
   [[nodiscard]] bool hasLqr() const noexcept { return gain_ok_; }
   /// The reference yaw rate of a hold that began in `x_hold`: its yaw rate (from the Euler
   /// angles and body rates), bounded by max_turn_rate; 0 when turn_s is 0.
   [[nodiscard]] double entryTurnRate(const core::StateVector& x_hold) const noexcept;
+  /// The turn of a hold that began in `x_hold` toward `heading_rad`: the shorter way round at
+  /// max_turn_rate for |Δψ| / max_turn_rate. None (rate 0) when the heading is not finite or
+  /// max_turn_rate is 0.
+  [[nodiscard]] HoldTurn turnTo(const core::StateVector& x_hold, double heading_rad) const noexcept;
 
  private:
   LevelFlightHoldOptions options_;

@@ -32,6 +32,8 @@ class PolicySwitcher {
   [[nodiscard]] const TvlqrPolicy* activeAt(core::TimeNs t_ns) noexcept;
   /// Whether any policy has been active (a hold after one is a "no policy" event).
   [[nodiscard]] bool hadActive() const noexcept { return active_ != nullptr; }
+  /// The policy active last (it may have run out), or null.
+  [[nodiscard]] const TvlqrPolicy* lastActive() const noexcept { return active_.get(); }
   [[nodiscard]] std::size_t waiting() const noexcept { return count_; }
 
  private:

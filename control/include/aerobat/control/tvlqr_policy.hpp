@@ -4,6 +4,7 @@
 /// a direct-transcription trajectory, with the gains sampled on a uniform time grid.
 /// Produced by the planning task (TVLQR gain computation), evaluated by the control task.
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,6 +29,10 @@ struct TvlqrPolicy {
   double gain_dt_s = 0.0;             ///< spacing of the gain samples
   std::vector<GainMatrix> gains;      ///< K(t) samples (u = K (x - x0) + u0)
   std::uint64_t seq = 0;              ///< planning cycle that produced it
+  /// The clearest heading from the nominal's end in the planner's map (rad; NaN: none, the
+  /// default, planner.exit_clear_m 0): a hold that follows this policy turns to it
+  /// (LevelFlightHold::turnTo).
+  double exit_heading_rad = std::numeric_limits<double>::quiet_NaN();
 
   [[nodiscard]] bool valid() const noexcept { return !nominal.empty() && !gains.empty(); }
   [[nodiscard]] core::TimeNs tStartNs() const noexcept { return nominal.t_start_ns; }

@@ -77,6 +77,7 @@
 #include "aerobat/model/fixed_wing_dynamics.hpp"
 #include "aerobat/model/trim.hpp"
 #include "aerobat/planning/direct_transcription.hpp"
+#include "aerobat/planning/exit_heading.hpp"
 #include "aerobat/planning/transcription_solver.hpp"
 #include "aerobat/planning/frontier_choice.hpp"
 #include "aerobat/planning/g2cbs_smoother.hpp"
@@ -131,11 +132,26 @@ struct NmpcOptions {
   /// frontier methods): the FrontierChooser's least-cost group, with hysteresis; the RRT is
   /// grown to its target cell (frontier_choice.hpp).
   bool frontier_cost_choice = false;
+  /// planner.recovery: a cycle that follows an infeasible one (the previous cycle's plan was
+  /// rejected, or an injected planner_infeasible fault discarded it) widens δ_f to
+  /// recovery_final_box (componentwise the larger of it and the final or goal box). After a
+  /// few cycles without a plan the vehicle has flown its last policy out — it ends at the
+  /// frontier, slow and turning, often in a corner — and from there the thesis box (the
+  /// horizon point ±0.1 m at the path's heading ±0.1 rad) asks for more than the vehicle can
+  /// do: every solve fails until it meets the wall. The wider box is meant to be one it can
+  /// reach. Off by default: on the fault campaign it changed successes only within noise
+  /// (docs/usage.md, after the planner failed).
+  bool recovery = false;
+  StateBox recovery_final_box = recoveryFinalBox();  ///< planner.recovery_final_box (16 half-widths)
+  /// planner.exit_clear_m, planner.exit_max_turn_rad: the exit heading every policy carries
+  /// for the hold that may follow it (exit_heading.hpp; exit_clear_m 0 = none).
+  ExitHeadingOptions exit;
   bool altitude_band = false;     ///< planner.altitude_band: keep the trajectory in [z_min_m, z_max_m] too
   double goal_tolerance_m = 0.5;  ///< the path's end counts as the goal within this (mission goal)
   double control_period_s = 0.01;  ///< control task period (its rate), for the start prediction
 
-  /// `latency_s`, `reuse_rrt_path`, `altitude_band` plus PlanningOptions and
+  /// `latency_s`, `reuse_rrt_path`, `altitude_band`, `recovery`, `recovery_final_box`,
+  /// `exit_clear_m`, `exit_max_turn_rad` (and the known-space and RRT keys above) plus PlanningOptions and
   /// TranscriptionOptions from the mission's `planner:` node, TvlqrOptions from `control:`.
   /// goal_tolerance_m and control_period_s are the mission's / task's: set them after.
   static NmpcOptions fromConfig(const core::ConfigNode& planner, const core::ConfigNode& control);
@@ -177,6 +193,7 @@ struct PlanResult {
   control::TvlqrStats tvlqr;
   PlanTimings timings;
   std::string failure;  ///< why the cycle is infeasible (empty when feasible)
+  bool recovery = false;  ///< the transcription posed the recovery box (NmpcOptions::recovery)
 };
 
 /// One planning cycle's inputs.

@@ -57,6 +57,23 @@ inline StateBox goalFinalBox() {
   return b;
 }
 
+/// δ_f of a recovery cycle (NmpcOptions::recovery): the thesis box with the position ±0.5 m
+/// (z ±0.3 m), roll ±0.3 rad, yaw ±0.5 rad and the body velocity's z and rates ±1.
+inline StateBox recoveryFinalBox() {
+  StateBox b = thesisFinalBox();
+  b.head<3>() << 0.5, 0.5, 0.3;
+  b[3] = 0.3;
+  b[5] = 0.5;
+  b.tail<4>().setConstant(1.0);
+  return b;
+}
+
+/// Read a δ box (16 finite half-widths ≥ 0) at `key` of `node`, `fallback` when absent;
+/// core::ConfigError naming the key and the entry otherwise.
+StateBox readStateBox(const core::ConfigNode& node, const std::string& key, const StateBox& fallback);
+/// "[a, b, …]" for printouts.
+std::string formatStateBox(const StateBox& b);
+
 struct TranscriptionOptions {
   TranscriptionBackend solver = TranscriptionBackend::kCeres;  ///< planner.solver: ceres | ipopt
   int knots = 10;          ///< N: intervals (knots x_0 … x_N), thesis §5.2.2

@@ -8,6 +8,7 @@
 /// after the solve; TranscriptionOptions::solver (`planner.solver`) picks one.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ struct TranscriptionProblem {
   double guide_duration_s = 0.0;  ///< cold-start duration N h; 0 = |p_f − p_i| / |v_i|
   const mapping::DistanceField2D* field = nullptr;  ///< d(p) of the walls; null = open space
   bool at_goal = false;  ///< x_f is the mission goal: the final box is options.goal_box, not final_box
+  /// When set, δ_f of this problem instead of options.final_box / goal_box (the planner's
+  /// recovery box after an infeasible cycle, NmpcOptions::recovery).
+  std::optional<StateBox> final_box;
   /// Features l_i of eq. 5.2 (world frame, newest first); used when options.visibility is
   /// enabled, the first visibility.max_features of them.
   std::vector<Eigen::Vector3d> features_W;
