@@ -26,7 +26,7 @@ void ControlTask::step(core::TimeNs t_release_ns) {
       if (const control::TvlqrPolicy* last = policies_.lastActive()) {
         hold_turn_ = std::isfinite(last->exit_heading_rad)
                          ? o_.hold->turnTo(x_hold_, last->exit_heading_rad)
-                             : control::HoldTurn{o_.hold->entryTurnRate(x_hold_), o_.hold->options().turn_s};
+                             : o_.hold->entryTurn(x_hold_);
       }
     }
     pending_.u = o_.hold->command(t_release_ns, t_hold_ns_, x_hold_, est.value.x, hold_turn_);

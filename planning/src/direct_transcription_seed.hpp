@@ -40,8 +40,9 @@ bool makeBounds(const SeedContext& ctx, const core::StateVector& x_initial, cons
                 Bounds& bounds, std::string& message);
 
 /// What both backends start a solve with: `x_final` (problem.x_final unwrapped toward x_i) and
-/// the bounds (problem.final_box when set, else problem.at_goal picks options.goal_box). False (with `message`) when a state or
-/// the input guess is not finite or the final box misses the state bounds.
+/// the bounds (problem.final_box when set, else problem.at_goal picks options.goal_box). False
+/// (with `message`) when a state or the input guess is not finite or the final box misses the
+/// state bounds.
 bool prepareSolve(const SeedContext& ctx, const TranscriptionProblem& problem, core::StateVector& x_final,
                   Bounds& bounds, std::string& message);
 

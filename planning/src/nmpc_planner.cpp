@@ -423,10 +423,12 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   // The heading a hold after this policy turns to (planner.exit_clear_m > 0): from the plan's end,
   // in the RRT's field (unknown = free: a plan to a frontier ends where known space ends, and
   // in known space alone every ray from there is short; measured, docs/usage.md).
-  const core::StateVector& x_end = res.trajectory.x.back();
-  res.policy.exit_heading_rad = exitHeading(request.map->distanceField(), x_end.segment<2>(core::sx::kPos),
-                                            x_end[core::sx::kEuler + 2],
-                                            transcription_->options().obstacle_radius_m, options_.exit);
+  if (options_.exit.clear_m > 0.0) {
+    const core::StateVector& x_end = res.trajectory.x.back();
+    res.policy.exit_heading_rad = exitHeading(request.map->distanceField(), x_end.segment<2>(core::sx::kPos),
+                                              x_end[core::sx::kEuler + 2],
+                                              transcription_->options().obstacle_radius_m, options_.exit);
+  }
   res.feasible = true;
   return done("");
 }

@@ -3,6 +3,7 @@
 /// Messages between the stack's tasks (DESIGN.md §3: each carries t_sample, t_publish, seq).
 /// Fixed-size ones travel by value; big or shared ones as std::shared_ptr<const T>.
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,7 +80,7 @@ struct PlanRecord {
   std::string seed;                 ///< "warm" (the previous plan), "cold" (the RRT guide), "" (no solve)
   std::string failure;              ///< why the cycle was infeasible (empty when feasible)
   bool recovery = false;            ///< the transcription posed the recovery box (planner.recovery)
-  double exit_heading_rad = 0.0;    ///< the policy's exit heading (NaN: none or no policy)
+  double exit_heading_rad = std::numeric_limits<double>::quiet_NaN();  ///< the policy's exit heading (NaN: none or no policy)
   /// The visibility cost (when on): features in the problem, Σ_k Σ_i σ of the first feasible
   /// iterate and of the plan, and the iterations spent on the cost.
   int features = 0;

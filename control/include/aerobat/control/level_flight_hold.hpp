@@ -13,9 +13,9 @@
 /// for a few cycles) leaves the vehicle turning with the corner, not flying level into its outer
 /// wall. A hold after a policy that carries an exit heading (TvlqrPolicy::exit_heading_rad, the
 /// clearest heading from the plan's end that the planner found in its map, planner.exit_clear_m)
-/// instead turns toward that heading at `max_turn_rate`, then goes straight along it (turnTo()). If the LQR cannot be solved for an
-/// airframe (or there is no trim), the hold falls back to trim throttle with the surfaces
-/// servoed to their trim deflections (servoCommand).
+/// instead turns toward that heading at `max_turn_rate`, then goes straight along it (turnTo()).
+/// If the LQR cannot be solved for an airframe (or there is no trim), the hold falls back to
+/// trim throttle with the surfaces servoed to their trim deflections (servoCommand).
 ///
 /// Threads: construction on any thread before the run; command() from the control task only.
 
@@ -70,6 +70,10 @@ class LevelFlightHold {
   /// The reference yaw rate of a hold that began in `x_hold`: its yaw rate (from the Euler
   /// angles and body rates), bounded by max_turn_rate; 0 when turn_s is 0.
   [[nodiscard]] double entryTurnRate(const core::StateVector& x_hold) const noexcept;
+  /// The turning hold's turn for a hold that began in `x_hold`: entryTurnRate() for turn_s.
+  [[nodiscard]] HoldTurn entryTurn(const core::StateVector& x_hold) const noexcept {
+    return {entryTurnRate(x_hold), options_.turn_s};
+  }
   /// The turn of a hold that began in `x_hold` toward `heading_rad`: the shorter way round at
   /// max_turn_rate for |Δψ| / max_turn_rate. None (rate 0) when the heading is not finite or
   /// max_turn_rate is 0.
