@@ -385,7 +385,8 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   // of the zero-cost problem to −c instead of 0.
   // Smaller starting radii for warm starts cost iterations (docs/benchmarks.md, solver tuning).
   double radius = kInitialTrustRegionRadius;
-  for (int round = 0; round < options_.al_rounds && !feasible(m); ++round) {
+  int rounds = options_.al_rounds;  // grows once by near_feasible_rounds (see the options)
+  for (int round = 0; round < rounds && !feasible(m); ++round) {
     double remaining_s = 0.0;
     if (capped) {
       remaining_s = (options_.max_solve_ms - elapsedMs()) * 1e-3;
@@ -402,12 +403,23 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
     // Both counts are -1 when the minimizer never ran (a non-finite seed).
     st.iterations += std::max(0, summary.num_successful_steps) + std::max(0, summary.num_unsuccessful_steps);
     ++st.al_rounds;
+    if (round >= options_.al_rounds) ++st.extra_rounds;
     if (!summary.iterations.empty()) {
       radius = std::clamp(summary.iterations.back().trust_region_radius, kMinCarriedRadius, kInitialTrustRegionRadius);
     }
     m = measure();
     if (capped && elapsedMs() >= options_.max_solve_ms) st.hit_time_cap = true;
     if (feasible(m) || st.hit_time_cap) break;
+    const int done = round + 1;
+    if (options_.hopeless_infeasibility > 0.0 && done == options_.hopeless_after_rounds && done < rounds &&
+        infeasibility(m) > options_.hopeless_infeasibility) {
+      st.ended_hopeless = true;
+      break;
+    }
+    if (done == options_.al_rounds && options_.near_feasible_rounds > 0 &&
+        infeasibility(m) <= options_.near_feasible_infeasibility) {
+      rounds += options_.near_feasible_rounds;
+    }
     const bool stalled =
         summary.termination_type == ceres::CONVERGENCE || summary.final_cost > kStallRatio * summary.initial_cost;
     if (!stalled) continue;
@@ -462,7 +474,8 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
     os << "infeasible after " << st.al_rounds << " rounds / " << st.iterations << " iterations: max scaled defect "
        << m.max_defect << " (tol " << options_.defect_tolerance << "), bounds " << m.max_bound << ", max violation "
        << m.max_violation_m
-       << " m (tol " << options_.obstacle_tolerance_m << ")" << (st.hit_time_cap ? ", time cap hit" : "");
+       << " m (tol " << options_.obstacle_tolerance_m << ")" << (st.hit_time_cap ? ", time cap hit" : "")
+       << (st.ended_hopeless ? ", ended as hopeless" : "");
     st.message = os.str();
   }
   st.solve_ms = elapsedMs();

@@ -66,6 +66,11 @@ TranscriptionOptions TranscriptionOptions::fromConfig(const core::ConfigNode& pl
   o.max_iterations = static_cast<int>(planner.getInt("max_iterations", d.max_iterations, 1, 10'000));
   o.al_rounds = static_cast<int>(planner.getInt("al_rounds", d.al_rounds, 1, 100));
   o.max_solve_ms = planner.getNumber("max_solve_ms", d.max_solve_ms, 0.0, 60'000.0);
+  o.hopeless_infeasibility = planner.getNumber("hopeless_infeasibility", d.hopeless_infeasibility, 0.0, 1e6);
+  o.hopeless_after_rounds = static_cast<int>(planner.getInt("hopeless_after_rounds", d.hopeless_after_rounds, 1, 100));
+  o.near_feasible_rounds = static_cast<int>(planner.getInt("near_feasible_rounds", d.near_feasible_rounds, 0, 100));
+  o.near_feasible_infeasibility =
+      planner.getNumber("near_feasible_infeasibility", d.near_feasible_infeasibility, 0.0, 1e6);
   o.warm_start = planner.get<bool>("warm_start", d.warm_start);
   o.visibility = VisibilityOptions::fromConfig(planner);
   return o;
@@ -84,6 +89,12 @@ void TranscriptionOptions::validate() const {
   if (!(defect_tolerance > 0.0) || !(obstacle_tolerance_m >= 0.0)) fail("tolerances must be positive");
   if (max_iterations < 1 || al_rounds < 1) fail("max_iterations and al_rounds must be >= 1");
   if (!(max_solve_ms >= 0.0)) fail("max_solve_ms must be >= 0");
+  if (!(hopeless_infeasibility >= 0.0) || hopeless_after_rounds < 1) {
+    fail("need hopeless_infeasibility >= 0 and hopeless_after_rounds >= 1");
+  }
+  if (near_feasible_rounds < 0 || !(near_feasible_infeasibility >= 0.0)) {
+    fail("need near_feasible_rounds >= 0 and near_feasible_infeasibility >= 0");
+  }
   if (!(obstacle_scale_m > 0.0) || !(mu_initial > 0.0) || !(mu_growth >= 1.0) || !(mu_max >= mu_initial)) {
     fail("need obstacle_scale_m > 0, mu_initial > 0, mu_growth >= 1, mu_max >= mu_initial");
   }
@@ -109,7 +120,14 @@ std::string TranscriptionOptions::describe() const {
        << " iterations, time cap ";
   } else {
     os << "Ceres LM (" << linearSolverName(linear_solver) << "), " << al_rounds << " augmented-Lagrangian rounds x "
-       << max_iterations << " iterations, time cap ";
+       << max_iterations << " iterations";
+    if (hopeless_infeasibility > 0.0) {
+      os << ", ended after " << hopeless_after_rounds << " when infeasibility > " << hopeless_infeasibility;
+    }
+    if (near_feasible_rounds > 0) {
+      os << ", up to " << near_feasible_rounds << " more when <= " << near_feasible_infeasibility;
+    }
+    os << ", time cap ";
   }
   if (max_solve_ms > 0.0) {
     os << max_solve_ms << " ms";

@@ -107,6 +107,54 @@ TEST(RecordedProblems, ReplayWithoutTheCostReproducesTheFlightsSolves) {
   }
 }
 
+// planner.near_feasible_rounds / hopeless_infeasibility on two problems of a camera-blackout
+// flight (default mission, seed 16, camera_blackout:at=10:for=1): at 10.6 s the solve ended at
+// its four rounds just short of feasible, at 11.0 s (the vehicle at the stale frontier) far
+// from it. With the adaptive budget the first is finished in extra rounds and passes the
+// independent checks; the second ends after two rounds, with fewer iterations.
+TEST(RecordedProblems, TheAdaptiveRoundBudgetFinishesANearFeasibleSolveAndEndsAHopelessOne) {
+  const ProblemLog log = readProblemLog(logPath("default_blackout_s16.jsonl"));
+  const Mission mission = loadMission(test::sourceDir() / log.mission, log.sets, log.seed);
+  ASSERT_EQ(log.problems.size(), 2u);
+  const model::FixedWingDynamics dyn(mission.airframe);
+  const planning::TranscriptionOptions base = mission.nmpc.transcription;
+  planning::TranscriptionOptions adaptive = base;
+  adaptive.near_feasible_rounds = 2;
+  adaptive.hopeless_infeasibility = 0.3;
+  planning::DirectTranscription fixed_budget(dyn, base);
+  planning::DirectTranscription adaptive_budget(dyn, adaptive);
+  std::vector<planning::TranscriptionResult> before, after;
+  std::vector<mapping::DistanceField2D> fields;
+  fields.reserve(log.problems.size());
+  for (const RecordedProblem& p : log.problems) {
+    fields.push_back(p.field());
+    planning::TranscriptionProblem prob = p.problem;
+    prob.field = &fields.back();
+    before.push_back(fixed_budget.solve(prob, nullptr));
+    after.push_back(adaptive_budget.solve(prob, nullptr));
+    // Off, the flight's solve: infeasible after every round.
+    EXPECT_FALSE(before.back().feasible) << p.seq;
+    EXPECT_EQ(before.back().stats.iterations, p.iterations) << p.seq;
+    EXPECT_EQ(before.back().stats.al_rounds, base.al_rounds) << p.seq;
+    EXPECT_EQ(before.back().stats.extra_rounds, 0);
+    EXPECT_FALSE(before.back().stats.ended_hopeless);
+  }
+  const planning::TranscriptionResult& near = after[0];
+  EXPECT_TRUE(near.feasible) << near.stats.message;
+  EXPECT_GE(near.stats.extra_rounds, 1);
+  EXPECT_LE(near.stats.extra_rounds, adaptive.near_feasible_rounds);
+  EXPECT_FALSE(near.stats.ended_hopeless);
+  EXPECT_LE(maxScaledDefect(dyn, adaptive, near.trajectory), adaptive.defect_tolerance * (1 + 1e-6) + 1e-9);
+  EXPECT_GE(minWallMargin(dyn, fields[0], adaptive_budget.obstacleRadius(), near.trajectory),
+            -adaptive.obstacle_tolerance_m - 1e-9);
+  const planning::TranscriptionResult& hopeless = after[1];
+  EXPECT_FALSE(hopeless.feasible);
+  EXPECT_TRUE(hopeless.stats.ended_hopeless);
+  EXPECT_EQ(hopeless.stats.al_rounds, adaptive.hopeless_after_rounds);
+  EXPECT_LT(hopeless.stats.iterations, before[1].stats.iterations);
+  EXPECT_NE(hopeless.stats.message.find("ended as hopeless"), std::string::npos) << hopeless.stats.message;
+}
+
 TEST(RecordedProblems, AMalformedLogIsRefusedNamingFileAndLine) {
   const std::filesystem::path f = std::filesystem::temp_directory_path() / "aerobat_bad_problems.jsonl";
   const auto errorOf = [&](const std::string& text) {

@@ -303,6 +303,34 @@ TEST_F(TranscriptionTest, WithoutAClockTheWallClockCapDoesNothing) {
   EXPECT_EQ(ra.stats.solve_ms, 0.0);  // no clock read
 }
 
+TEST(TranscriptionOptions, TheAdaptiveRoundBudgetIsOffByDefaultAndValidatedNamingTheKey) {
+  const TranscriptionOptions d;
+  EXPECT_EQ(d.hopeless_infeasibility, 0.0);
+  EXPECT_EQ(d.near_feasible_rounds, 0);
+  const core::ConfigNode ok = core::ConfigNode::parse(
+      "planner: {hopeless_infeasibility: 0.3, hopeless_after_rounds: 3, near_feasible_rounds: 2, "
+      "near_feasible_infeasibility: 0.02}",
+      "mission.yaml");
+  const TranscriptionOptions o = TranscriptionOptions::fromConfig(ok.child("planner"));
+  EXPECT_EQ(o.hopeless_infeasibility, 0.3);
+  EXPECT_EQ(o.hopeless_after_rounds, 3);
+  EXPECT_EQ(o.near_feasible_rounds, 2);
+  EXPECT_EQ(o.near_feasible_infeasibility, 0.02);
+  EXPECT_NE(o.describe().find("ended after 3 when infeasibility > 0.3"), std::string::npos) << o.describe();
+  EXPECT_NE(o.describe().find("up to 2 more when <= 0.02"), std::string::npos) << o.describe();
+  for (const char* key : {"hopeless_infeasibility: -1", "hopeless_after_rounds: 0", "near_feasible_rounds: -1",
+                          "near_feasible_infeasibility: -0.1"}) {
+    try {
+      const core::ConfigNode n = core::ConfigNode::parse(std::string("planner: {") + key + "}", "mission.yaml");
+      (void)TranscriptionOptions::fromConfig(n.child("planner"));
+      ADD_FAILURE() << key << ": no error";
+    } catch (const core::ConfigError& e) {
+      const std::string name = std::string("planner.") + std::string(key).substr(0, std::string(key).find(':'));
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TranscriptionOptions, ReadsItsKeysAndRejectsBadValues) {
   const core::ConfigNode ok = core::ConfigNode::parse(
       "planner: {knots: 12, h_min_s: 0.01, h_max_s: 0.15, obstacle_radius_m: 0.5, max_iterations: 20, "

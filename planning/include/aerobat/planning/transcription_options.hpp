@@ -98,6 +98,16 @@ struct TranscriptionOptions {
   int max_iterations = 15;
   int al_rounds = 4;        ///< augmented-Lagrangian rounds (Ceres)
   double max_solve_ms = 0.0;  ///< wall-clock cap on one solve; 0 = none; applies only with a clock (lockstep passes none)
+  /// The Ceres backend's adaptive round budget (both off by default; docs/usage.md). A solve
+  /// whose infeasibility (the largest of the scaled defect, the scaled bound violation and the
+  /// obstacle violation in units of obstacle_scale_m) is still above `hopeless_infeasibility`
+  /// after `hopeless_after_rounds` rounds ends there, infeasible (0 = never); one still
+  /// infeasible after al_rounds rounds but within `near_feasible_infeasibility` gets up to
+  /// `near_feasible_rounds` more (0 = none). max_solve_ms still caps the whole solve.
+  double hopeless_infeasibility = 0.0;
+  int hopeless_after_rounds = 2;
+  int near_feasible_rounds = 0;
+  double near_feasible_infeasibility = 0.05;
   bool warm_start = true;     ///< seed from the previous solution shifted in time
   /// The perception-aware cost of thesis eq. 5.2 (off by default: the feasibility problem of
   /// eq. 4.1–4.2). planner.visibility {…} or the shorthand planner.visibility_cost: W.
@@ -121,7 +131,8 @@ struct TranscriptionOptions {
   /// Read this struct's keys from the mission's `planner:` node, validating each with a
   /// ConfigError naming file and key: solver (ceres | ipopt), knots, h_min_s, h_max_s, final_box, goal_final_box (16 numbers each),
   /// initial_box (16), obstacle_radius_m, floor_m, ceiling_m, defect_tolerance,
-  /// obstacle_tolerance_m, max_iterations, al_rounds, max_solve_ms, warm_start, and
+  /// obstacle_tolerance_m, max_iterations, al_rounds, max_solve_ms, hopeless_infeasibility,
+  /// hopeless_after_rounds, near_feasible_rounds, near_feasible_infeasibility, warm_start, and
   /// visibility / visibility_cost (VisibilityOptions::fromConfig).
   /// Other planner keys are left to their readers (PlanningOptions, NmpcOptions).
   static TranscriptionOptions fromConfig(const core::ConfigNode& planner);

@@ -56,6 +56,8 @@ struct TranscriptionStats {
   double h_s = 0.0;           ///< knot spacing of the result
   bool warm_started = false;  ///< seeded from a previous solution
   bool hit_time_cap = false;  ///< max_solve_ms ended the solve (only with a clock)
+  bool ended_hopeless = false;  ///< hopeless_infeasibility ended it (ceres)
+  int extra_rounds = 0;         ///< rounds run past al_rounds (near_feasible_rounds; ceres)
   /// The visibility cost (options.visibility enabled): features in the cost, Σ_k Σ_i σ over
   /// knots 1..N of the first feasible iterate and of the result, and the iterations spent
   /// on the cost after the first feasible iterate (cost steps; restorations are in
