@@ -303,6 +303,18 @@ TEST_F(TranscriptionTest, WithoutAClockTheWallClockCapDoesNothing) {
   EXPECT_EQ(ra.stats.solve_ms, 0.0);  // no clock read
 }
 
+/// The ConfigError TranscriptionOptions::fromConfig raises for `yaml` (file "mission.yaml"),
+/// or "no error".
+std::string optionsError(const std::string& yaml) {
+  try {
+    const core::ConfigNode n = core::ConfigNode::parse(yaml, "mission.yaml");
+    (void)TranscriptionOptions::fromConfig(n.child("planner"));
+  } catch (const core::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(TranscriptionOptions, TheAdaptiveRoundBudgetIsOffByDefaultAndValidatedNamingTheKey) {
   const TranscriptionOptions d;
   EXPECT_EQ(d.hopeless_infeasibility, 0.0);
@@ -318,16 +330,10 @@ TEST(TranscriptionOptions, TheAdaptiveRoundBudgetIsOffByDefaultAndValidatedNamin
   EXPECT_EQ(o.near_feasible_infeasibility, 0.02);
   EXPECT_NE(o.describe().find("ended after 3 when infeasibility > 0.3"), std::string::npos) << o.describe();
   EXPECT_NE(o.describe().find("up to 2 more when <= 0.02"), std::string::npos) << o.describe();
-  for (const char* key : {"hopeless_infeasibility: -1", "hopeless_after_rounds: 0", "near_feasible_rounds: -1",
-                          "near_feasible_infeasibility: -0.1"}) {
-    try {
-      const core::ConfigNode n = core::ConfigNode::parse(std::string("planner: {") + key + "}", "mission.yaml");
-      (void)TranscriptionOptions::fromConfig(n.child("planner"));
-      ADD_FAILURE() << key << ": no error";
-    } catch (const core::ConfigError& e) {
-      const std::string name = std::string("planner.") + std::string(key).substr(0, std::string(key).find(':'));
-      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-    }
+  for (const std::string key : {"hopeless_infeasibility: -1", "hopeless_after_rounds: 0", "near_feasible_rounds: -1",
+                                "near_feasible_infeasibility: -0.1"}) {
+    const std::string error = optionsError("planner: {" + key + "}");
+    EXPECT_NE(error.find("planner." + key.substr(0, key.find(':'))), std::string::npos) << key << ": " << error;
   }
 }
 
@@ -362,14 +368,9 @@ TEST(TranscriptionOptions, ReadsItsKeysAndRejectsBadValues) {
   bad("planner: {initial_box: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -1]}");
   bad("planner: {floor_m: 2, ceiling_m: 1}");
   bad("planner: {warm_start: maybe}");
-  try {
-    const core::ConfigNode n = core::ConfigNode::parse("planner: {al_rounds: 0}", "mission.yaml");
-    (void)TranscriptionOptions::fromConfig(n.child("planner"));
-    FAIL() << "no error";
-  } catch (const core::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("planner.al_rounds"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("mission.yaml"), std::string::npos) << e.what();
-  }
+  const std::string error = optionsError("planner: {al_rounds: 0}");
+  EXPECT_NE(error.find("planner.al_rounds"), std::string::npos) << error;
+  EXPECT_NE(error.find("mission.yaml"), std::string::npos) << error;
 }
 
 }  // namespace
