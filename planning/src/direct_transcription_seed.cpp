@@ -140,9 +140,7 @@ bool prepareSolve(const SeedContext& ctx, const TranscriptionProblem& problem, c
     return false;
   }
   x_final = unwrapToward(problem.x_final, problem.x_initial);
-  const StateBox& box = problem.final_box ? *problem.final_box
-                        : problem.at_goal   ? ctx.options.goal_box
-                                            : ctx.options.final_box;
+  const StateBox& box = problem.final_box ? *problem.final_box : ctx.options.finalBoxFor(problem.at_goal);
   return makeBounds(ctx, problem.x_initial, x_final, box, bounds, message);
 }
 

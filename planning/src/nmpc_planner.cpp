@@ -391,8 +391,7 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   problem.field = obstacleField(request);
   problem.at_goal = res.horizon.rule == HorizonRule::kGoal;
   if (options_.recovery && prev != nullptr && !prev->feasible) {
-    const StateBox& base = problem.at_goal ? transcription_->options().goal_box : transcription_->options().final_box;
-    problem.final_box = base.cwiseMax(options_.recovery_final_box);
+    problem.final_box = transcription_->options().finalBoxFor(problem.at_goal).cwiseMax(options_.recovery_final_box);
     res.recovery = true;
   }
   if (request.features) problem.features_W = *request.features;  // used when visibility is on

@@ -81,6 +81,8 @@ struct TranscriptionOptions {
   double h_max_s = 0.2;
   StateBox final_box = thesisFinalBox();               ///< δ_f around x_f
   StateBox goal_box = goalFinalBox();                  ///< δ_f when x_f is the goal (TranscriptionProblem::at_goal)
+  /// δ_f of a problem without its own box: goal_box at the goal, else final_box.
+  [[nodiscard]] const StateBox& finalBoxFor(bool at_goal) const noexcept { return at_goal ? goal_box : final_box; }
   /// δ_i around x_i. Default 0: x_0 = x_i exactly (components of zero width are held fixed,
   /// not bounded — see DirectTranscription); the thesis gives no figure, and TVLQR absorbs
   /// the gap between the predicted start and the state the vehicle really reaches.
