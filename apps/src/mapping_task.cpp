@@ -56,7 +56,10 @@ void MappingTask::stepObserved() {
     }
     const core::PoseYaw pose = poses_.poseAt(frame->header.t_sample_ns);
     const model::CameraPose cam = model::StereoRig::leftPose(pose.p_BinW, pose.yaw);
-    if (stereo_recon_->process(*frame, cam.R_CtoW, cam.p_CinW, cloud_)) {
+    // A frame that reconstructs nothing (a black one: camera_blackout) is no news: it neither
+    // updates the map nor makes it younger (MapSnapshot::tSampleNs, the planner's sensing gap).
+    if (stereo_recon_->process(*frame, cam.R_CtoW, cam.p_CinW, cloud_) &&
+        (!cloud_.hits_W.empty() || !cloud_.free_ends_W.empty())) {
       (void)mapper_->insertStereoCloud(cloud_);
       t_newest_ns = std::max(t_newest_ns, frame->header.t_sample_ns);
       ++inserted;

@@ -58,7 +58,7 @@ void writeTrajectoryRow(std::ostream& f, const TruthSample& t, const EstimateMsg
 void writePlansHeader(std::ostream& f) {
   f << "t,seq,feasible,start_x,start_y,start_z,horizon_rule,horizon_x,horizon_y,horizon_z,horizon_speed_mps,"
        "rrt_reused,rrt_ms,solve_ms,cycle_ms,iterations,max_defect,max_obstacle_violation_m,failure,seed,"
-       "features,visibility_first_feasible,visibility,visibility_iterations,recovery,exit_heading\n";
+       "features,visibility_first_feasible,visibility,visibility_iterations,recovery,exit_heading,map_age_s\n";
 }
 
 void writePlanRow(std::ostream& f, const PlanRecord& pr) {
@@ -71,7 +71,7 @@ void writePlanRow(std::ostream& f, const PlanRecord& pr) {
     << pr.seed << "," << pr.features << "," << pr.visibility_first_feasible << "," << pr.visibility << ","
     << pr.visibility_iterations << "," << (pr.recovery ? 1 : 0) << ",";
   if (std::isfinite(pr.exit_heading_rad)) f << pr.exit_heading_rad;
-  f << "\n";
+  f << "," << pr.map_age_s << "\n";
 }
 
 void writeEventLine(std::ostream& f, const core::Event& e) {

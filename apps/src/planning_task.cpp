@@ -32,7 +32,8 @@ MapPtr PlanningTask::predictedMap(const EstimateMsg& estimate, core::TimeNs t_no
                                      ++predicted_seq_);
 }
 
-std::shared_ptr<PlanRecord> PlanningTask::record(const planning::PlanResult& result, const EstimateMsg& est) const {
+std::shared_ptr<PlanRecord> PlanningTask::record(const planning::PlanResult& result, const EstimateMsg& est,
+                                                 double map_age_s) const {
   auto rec = std::make_shared<PlanRecord>();
   rec->header = {est.header.t_sample_ns, 0, result.seq};
   rec->feasible = result.feasible;
@@ -50,6 +51,7 @@ std::shared_ptr<PlanRecord> PlanningTask::record(const planning::PlanResult& res
   if (result.transcription.al_rounds > 0) rec->seed = result.transcription.warm_started ? "warm" : "cold";
   rec->failure = result.failure;
   rec->recovery = result.recovery;
+  rec->map_age_s = map_age_s;
   rec->exit_heading_rad = result.feasible ? result.policy.exit_heading_rad : std::numeric_limits<double>::quiet_NaN();
   rec->features = result.transcription.features;
   rec->visibility_first_feasible = result.transcription.visibility_first_feasible;
@@ -128,6 +130,8 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   req.budget_clock = o_.budget_clock;
   req.timing_clock = &timing_clock_;
   req.previous = last_.get();
+  if (o_.observed_map) req.map_age_s = core::nsToSeconds(t_release_ns - map_->tSampleNs());
+  if (!tracked_.empty()) req.last_feasible = &tracked_;
   req.command.policy = in_use_ ? in_use_.get() : nullptr;
   req.command.held_input = o_.u_trim;
   req.command.limits = o_.input_limits;
@@ -139,7 +143,7 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
     result->feasible = false;
     result->failure = "injected fault: planner_infeasible";
   }
-  pending_record_ = record(*result, est.value);
+  pending_record_ = record(*result, est.value, req.map_age_s);
   if (o_.record_problems && result->transcription.al_rounds > 0) {
     pending_record_->problem = recordedProblem(*result, planning_map, known_field.has_value(), est.value, t_release_ns);
   }

@@ -106,6 +106,7 @@ PlanningTask::Options planningOptions(const Mission& m, const core::WallClock* b
                           .seed = m.seed,
                           .goal_W = m.goal.position_W,
                           .prediction_s = m.prediction_s,
+                          .observed_map = m.map == core::MapMode::kObserved,
                           .true_world = nullptr,
                           .predictor = nullptr,
                           .budget_clock = budget_clock,

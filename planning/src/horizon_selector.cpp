@@ -16,6 +16,7 @@ const char* horizonRuleName(HorizonRule r) noexcept {
     case HorizonRule::kPathEnd: return "path_end";
     case HorizonRule::kFrontierMidpoint: return "frontier_midpoint";
     case HorizonRule::kFrontierIntersection: return "frontier_intersection";
+    case HorizonRule::kSensingGap: return "sensing_gap";
   }
   return "unknown";
 }

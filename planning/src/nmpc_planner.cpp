@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "aerobat/core/rotation.hpp"
 #include "aerobat/model/linearization.hpp"
+#include "aerobat/planning/horizon_time_selector.hpp"
 #include "aerobat/planning/path_timed.hpp"
+#include "aerobat/planning/sensing_gap.hpp"
 
 namespace aerobat::planning {
 
@@ -72,14 +75,15 @@ bool betterPath(const RrtResult& a, const RrtResult& b, const mapping::Occupancy
   return pathCost(a.waypoints, grid, unknown_weight) < pathCost(b.waypoints, grid, unknown_weight);
 }
 
+/// A frontier group this close to the end of the plan a sensing gap continues is the one it
+/// ended at; the walls within kGapWallRadius_m of its middle give the corridor's direction
+/// (sensingGapPath).
+constexpr double kGapFrontierRadius_m = 1.5;
+constexpr double kGapWallRadius_m = 3.0;
+
 /// A horizon point on a frontier: the midpoint of one, or where the path crosses one.
 bool onFrontier(HorizonRule rule) noexcept {
   return rule == HorizonRule::kFrontierMidpoint || rule == HorizonRule::kFrontierIntersection;
-}
-
-/// The obstacle field of the transcription and the horizon state (PlanRequest::known_field).
-const mapping::DistanceField2D* obstacleField(const PlanRequest& request) {
-  return request.known_field != nullptr ? request.known_field : &request.map->distanceField();
 }
 
 }  // namespace
@@ -108,6 +112,9 @@ NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core:
       planner.getNumber("known_space_dilation_open_m", d.known_space_dilation_open_m, 0.0, 100.0);
   o.rrt_attempts = static_cast<int>(planner.getInt("rrt_attempts", d.rrt_attempts, 1, 64));
   o.rrt_unknown_weight = planner.getNumber("rrt_unknown_weight", d.rrt_unknown_weight, 1.0, 100.0);
+  o.sensing_gap_s = planner.getNumber("sensing_gap_s", d.sensing_gap_s, 0.0, 10.0);
+  o.sensing_gap_extension_m = planner.getNumber("sensing_gap_extension_m", d.sensing_gap_extension_m, 0.5, 50.0);
+  o.sensing_gap_recovery_s = planner.getNumber("sensing_gap_recovery_s", d.sensing_gap_recovery_s, 0.0, 10.0);
   return o;
 }
 
@@ -118,7 +125,14 @@ std::string NmpcOptions::describe() const {
      << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", known space " << (known_space ? "on" : "off") << " (footprint " << known_space_footprint_m << " m, dilation " << known_space_dilation_m << " m beyond " << known_space_dilation_open_m << " m of walls)"
      << ", frontier choice " << (frontier_cost_choice ? "cost" : "rrt")
      << ", recovery " << (recovery ? "box " + formatStateBox(recovery_final_box) : std::string("off"))
-     << ", exit heading ";
+     << ", sensing gap ";
+  if (sensing_gap_s > 0.0) {
+    os << "after " << sensing_gap_s << " s (" << sensing_gap_extension_m << " m on, " << sensing_gap_recovery_s
+       << " s after)";
+  } else {
+    os << "off";
+  }
+  os << ", exit heading ";
   if (exit.clear_m > 0.0) {
     os << exit.clear_m << " m clear within " << exit.max_turn_rad << " rad";
   } else {
@@ -234,9 +248,94 @@ std::vector<Eigen::Vector3d> NmpcPlanner::reusablePath(const PlanRequest& reques
   return path;
 }
 
+const mapping::DistanceField2D* NmpcPlanner::obstacleField(const PlanRequest& request, const PlanResult& res) {
+  return request.known_field != nullptr && !res.sensing_gap ? request.known_field : &request.map->distanceField();
+}
+
+bool NmpcPlanner::updateSensingGap(const PlanRequest& request) {
+  if (options_.sensing_gap_s <= 0.0 || options_.geometry.horizon.method == HorizonMethod::kTime) return false;
+  if (request.map_age_s > options_.sensing_gap_s) {
+    last_stale_ns_ = request.t_now_ns;
+    return true;
+  }
+  // The gap lasts sensing_gap_recovery_s beyond the last stale map: a camera that saw nothing
+  // for a second left the vehicle in a pocket of unknown space, with frontiers beside it and
+  // behind, until the fan has swept the space round it again.
+  return last_stale_ns_ >= 0 &&
+         core::nsToSeconds(request.t_now_ns - last_stale_ns_) < options_.sensing_gap_recovery_s;
+}
+
+std::vector<Eigen::Vector3d> NmpcPlanner::sensingGapPath(const PlanRequest& request,
+                                                         const Eigen::Vector3d& start) const {
+  const core::Trajectory* last = request.last_feasible;
+  if (last == nullptr || last->x.size() < 2) return {};
+  // The rest of the last plan: its knots after the one nearest the start, about every
+  // kGapKnotSpacing_m (the smoother needs corners, not every knot).
+  constexpr double kGapKnotSpacing_m = 0.5;
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < last->x.size(); ++i) {
+    const double d = (core::position(last->x[i]) - start).squaredNorm();
+    if (d < best) {
+      best = d;
+      nearest = i;
+    }
+  }
+  std::vector<Eigen::Vector3d> path{start};
+  for (std::size_t i = nearest + 1; i < last->x.size(); ++i) {
+    const Eigen::Vector3d p = core::position(last->x[i]);
+    if ((p - path.back()).norm() >= kGapKnotSpacing_m || i + 1 == last->x.size()) path.push_back(p);
+  }
+  // Then straight on, as far as the RRT's clearance allows: out through the middle of the
+  // frontier the plan ended at, along the way it opens (the corridor's way on, as far as the
+  // map can tell), or without one near the end along the plan's final heading.
+  const mapping::DistanceField2D& field = request.map->distanceField();
+  const core::StateVector& x_end = last->x.back();
+  Eigen::Vector3d end = core::position(x_end);
+  end.z() = std::clamp(end.z(), options_.geometry.rrt.z_min_m, options_.geometry.rrt.z_max_m);
+  const double yaw = x_end[core::sx::kEuler + 2];
+  Eigen::Vector3d target = end + options_.sensing_gap_extension_m * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+  const PlanResult* prev = request.previous;
+  if (prev != nullptr && prev->sensing_gap && prev->rrt_path.size() >= 2) {
+    // Still in the gap: on the way the last cycle chose (the plan it continues ends past the
+    // frontier it set out from, among the fan's side frontiers).
+    const Eigen::Vector3d way = prev->rrt_path.back() - prev->rrt_path[prev->rrt_path.size() - 2];
+    if (way.head<2>().norm() > 1e-9) {
+      target.head<2>() = end.head<2>() + options_.sensing_gap_extension_m * way.head<2>().normalized();
+    }
+  } else if (request.frontiers) {
+    const mapping::OccupancyGrid2D& grid = request.current_grid != nullptr ? *request.current_grid : request.map->grid();
+    if (const auto opening = frontierOpening(grid, *request.frontiers, end.head<2>(), kGapFrontierRadius_m)) {
+      const Eigen::Vector2d way = wayOn(*opening, corridorAxis(grid, field, opening->middle_W, kGapWallRadius_m));
+      target.head<2>() = opening->middle_W + options_.sensing_gap_extension_m * way;
+    }
+  }
+  const Eigen::Vector3d dir = (target - end).normalized();
+  const double length_to_target = (target - end).norm();
+  const double step = std::max(0.5 * options_.geometry.rrt.motion_resolution_cells * field.resolution(), 1e-2);
+  double reach = 0.0;
+  for (double s = step; s <= length_to_target + 1e-9; s += step) {
+    if (!rrt_.isValid(end + s * dir, field)) break;
+    reach = s;
+  }
+  if (reach >= kGapKnotSpacing_m) path.push_back(end + reach * dir);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (!segmentValid(path[i], path[i + 1], field)) return {};
+  }
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) length += (path[i + 1] - path[i]).norm();
+  return length >= 2.0 * kGapKnotSpacing_m ? path : std::vector<Eigen::Vector3d>{};
+}
+
 std::string NmpcPlanner::findPath(const PlanRequest& request, PlanResult& res) {
   const mapping::DistanceField2D& field = request.map->distanceField();
   const Eigen::Vector3d p_start = core::position(res.start_state);
+  if (updateSensingGap(request)) res.rrt_path = sensingGapPath(request, p_start);
+  if (!res.rrt_path.empty()) {
+    res.sensing_gap = true;
+    res.rrt_status = RrtStatus::kSolved;
+    return "";
+  }
   res.rrt_path = reusablePath(request, p_start);
   if (!res.rrt_path.empty()) {
     res.rrt_reused = true;
@@ -305,6 +404,29 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
   ctx.p_vehicle_W = core::position(res.start_state);
   ctx.t_now_ns = request.t_now_ns;
   if (res.frontier_choice) ctx.chosen_group = res.frontier_choice->group;
+  if (res.sensing_gap) {
+    // Dead reckoning: no frontier to stop at, the time horizon on the continued plan.
+    // Blind, it holds the speed the plan it continues ended at (frontier approaches end slow),
+    // and the horizon lies that speed times the frontier horizon's time along the path.
+    const double t_h = options_.frontier.max_horizon_s > 0.0 ? options_.frontier.max_horizon_s : ctx.time_horizon_s;
+    // (The plan's end speed is free within the final box: capped at the start's, it cannot creep up.)
+    const double v_end = request.last_feasible->x.back().segment<3>(core::sx::kVel).norm();
+    const double v_start = res.start_state.segment<3>(core::sx::kVel).norm();
+    const double v_hold = std::max(options_.geometry.speed.v_min_mps, std::min(v_end, v_start));
+    res.horizon = TimeHorizonSelector().select(path, ctx);
+    if (res.horizon.rule != HorizonRule::kGoal) {
+      const double s_h = std::min(path.length(), v_hold * t_h);
+      HorizonPoint& hp = res.horizon;
+      hp.t_s = path.tAt(s_h);
+      hp.s_m = s_h;
+      hp.p_W = path.positionAt(hp.t_s);
+      const Eigen::Vector3d v = path.velocityAt(hp.t_s);
+      hp.v_W = v.norm() > 1e-9 ? Eigen::Vector3d(v.normalized() * v_hold) : v;
+      hp.rule = HorizonRule::kSensingGap;
+    }
+    res.x_final = horizonState(res.horizon, res.start_state, obstacleField(request, res));
+    return path;
+  }
   res.horizon = horizon_->select(path, ctx);
   if (request.known_field != nullptr) clipToKnownSpace(path, *request.known_field, res.horizon);
   const bool at_frontier = onFrontier(res.horizon.rule) || res.horizon.clipped_to_known;
@@ -314,7 +436,7 @@ TimedPath NmpcPlanner::smoothAndSelect(const PlanRequest& request, PlanResult& r
     const double cap = std::max(options_.geometry.speed.v_min_mps, d / options_.frontier.approach_time_s);
     if (speed > cap) res.horizon.v_W *= cap / speed;
   }
-  res.x_final = horizonState(res.horizon, res.start_state, obstacleField(request));
+  res.x_final = horizonState(res.horizon, res.start_state, obstacleField(request, res));
   return path;
 }
 
@@ -388,7 +510,7 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   problem.x_initial = res.start_state;
   problem.x_final = res.x_final;
   problem.u_guess = trimAt(res.horizon.v_W.norm()).u;
-  problem.field = obstacleField(request);
+  problem.field = obstacleField(request, res);
   problem.at_goal = res.horizon.rule == HorizonRule::kGoal;
   if (options_.recovery && prev != nullptr && !prev->feasible) {
     problem.final_box = transcription_->options().finalBoxFor(problem.at_goal).cwiseMax(options_.recovery_final_box);

@@ -156,6 +156,40 @@ TEST(FaultFlight, AOneSecondCameraBlackoutOnTheUkfIsCarriedByImuPropagation) {
   for (const char* f : {"plans.csv", "timing.csv", "map.bt", "report.svg"}) EXPECT_GT(fs::file_size(out / f), 0U) << f;
 }
 
+/// The default mission's first left corner, the camera black for 1 s at 10 s (seed 16, one of
+/// the seeds this cost before): the stereo map stops growing with its frontier 2–3 m ahead. With
+/// the sensing gap (planner.sensing_gap_s, on by default) the planner dead-reckons past it up
+/// the new corridor and the flight goes on; without it every plan to the stale frontier fails,
+/// the last policy runs out and the level hold meets the wall (docs/usage.md, sensing gaps).
+TEST(FaultFlight, ACameraBlackoutInTheDefaultMissionsFirstCornerIsFlownThroughTheSensingGap) {
+  const auto fly = [](const std::string& gap_s, FlightLog& log) {
+    const Mission m = loadMission(test::sourceDir() / "config/missions/default.yaml",
+                                  {"time_limit_s=14", "faults=camera_blackout:at=10:for=1",
+                                   "planner.sensing_gap_s=" + gap_s},
+                                  16);
+    return flyMission(m, lockstep(), &log);
+  };
+  FlightLog with_log;
+  const RunSummary with = fly("0.3", with_log);
+  EXPECT_EQ(with.outcome, core::Outcome::kTimeout) << "still flying at the time limit, 3 s after the blackout";
+  int gap_cycles = 0;
+  for (const auto& p : with_log.plans) {
+    if (p->horizon_rule != "sensing_gap") continue;
+    ++gap_cycles;
+    const double t = core::nsToSeconds(p->header.t_sample_ns);
+    EXPECT_GT(t, 10.3) << "a gap only once the map is 0.3 s old";
+    EXPECT_LT(t, 11.6) << "and over 0.5 s after the frames are back";
+    EXPECT_GT(p->map_age_s, 0.0);
+  }
+  EXPECT_GE(gap_cycles, 3);
+  ASSERT_FALSE(with_log.truth.empty());
+  const Eigen::Vector3d p_end = with_log.truth.back().x.head<3>();
+  EXPECT_GT(p_end.y(), 14.0) << "up the second leg, past the corner";
+
+  FlightLog without_log;
+  EXPECT_EQ(fly("0", without_log).outcome, core::Outcome::kCollided) << "what the sensing gap saves";
+}
+
 TEST(FaultFlight, DiscardedPlansLeaveControlOnItsLastPolicyThenOnTheLevelHold) {
   // Three cycles (0.6 s): the last feasible policy still covers the gap; the flight goes on.
   {

@@ -110,21 +110,24 @@ TEST(RunCommand, PerceptionFiguresAndRecordedProblemsOfAUkfRunWithTheCost) {
   std::istringstream plans(readFile(out / "plans.csv"));
   std::string header, row;
   std::getline(plans, header);
-  EXPECT_NE(header.find("features,visibility_first_feasible,visibility,visibility_iterations,recovery,exit_heading"),
+  EXPECT_NE(header.find("features,visibility_first_feasible,visibility,visibility_iterations,recovery,exit_heading,"
+                        "map_age_s"),
             std::string::npos);
   int with_features = 0;
   while (std::getline(plans, row)) {
     std::vector<std::string> f;
     std::stringstream ss(row);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (!row.empty() && row.back() == ',') f.emplace_back();  // an empty last column
     // Counted from the end (the failure column may hold quoted commas): features,
-    // visibility_first_feasible, visibility, visibility_iterations, recovery, exit_heading.
-    ASSERT_GE(f.size(), 6u);
-    if (std::stoi(f[f.size() - 6]) == 0) continue;
+    // visibility_first_feasible, visibility, visibility_iterations, recovery, exit_heading
+    // (may be empty), map_age_s.
+    ASSERT_GE(f.size(), 7u);
+    EXPECT_GE(std::stod(f.back()), 0.0) << row;
+    EXPECT_LT(std::stod(f.back()), 0.3) << "a map update is never that late without a fault: " << row;
+    if (std::stoi(f[f.size() - 7]) == 0) continue;
     ++with_features;
-    EXPECT_GE(std::stod(f[f.size() - 4]), std::stod(f[f.size() - 5])) << "the plan is never less visible: " << row;
-    EXPECT_TRUE(f[f.size() - 2] == "0" || f[f.size() - 2] == "1") << row;
+    EXPECT_GE(std::stod(f[f.size() - 5]), std::stod(f[f.size() - 6])) << "the plan is never less visible: " << row;
+    EXPECT_TRUE(f[f.size() - 3] == "0" || f[f.size() - 3] == "1") << row;
   }
   EXPECT_GT(with_features, 5);
   const ProblemLog log = readProblemLog(problems);

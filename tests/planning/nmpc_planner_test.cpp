@@ -43,6 +43,17 @@ OccupancyGrid2D lCorridor() {
   return grid;
 }
 
+/// The L corridor as mapped up to y = 5.5 m of its second leg: unknown beyond.
+OccupancyGrid2D lCorridorSeenToFiveAndAHalf() {
+  OccupancyGrid2D grid = lCorridor();
+  for (int r = 0; r < grid.height(); ++r) {
+    for (int c = 0; c < grid.width(); ++c) {
+      if (grid.cellCenter(c, r).y() > 5.5) grid.set(c, r, CellState::kUnknown);
+    }
+  }
+  return grid;
+}
+
 /// No budget clock is passed in these tests: iteration caps alone end the solves (the
 /// default wall-clock caps do nothing without a clock), so results are bit-identical.
 NmpcOptions deterministicOptions() {
@@ -270,12 +281,7 @@ TEST_F(NmpcPlannerTest, ClosedLoopFlightTurnsTheCornerAndWarmStartsSaveIteration
 /// along the path, which round a corner put it next to the vehicle (docs/mapping.md, known
 /// space; the seeds in "seeds and figures behind the tests").
 TEST_F(NmpcPlannerTest, FrontierIntersectionHorizonIsPushedAcrossTheFrontier) {
-  OccupancyGrid2D current = lCorridor();
-  for (int r = 0; r < current.height(); ++r) {
-    for (int c = 0; c < current.width(); ++c) {
-      if (current.cellCenter(c, r).y() > 5.5) current.set(c, r, CellState::kUnknown);
-    }
-  }
+  const OccupancyGrid2D current = lCorridorSeenToFiveAndAHalf();
   const Eigen::Vector3d p0{10.0, 2.5, 1.5};
   auto frontiers = std::make_shared<mapping::FrontierSet>(mapping::FrontierSearch().find(current, p0.head<2>()));
   ASSERT_FALSE(frontiers->empty());
@@ -298,6 +304,100 @@ TEST_F(NmpcPlannerTest, FrontierIntersectionHorizonIsPushedAcrossTheFrontier) {
   EXPECT_GE(known.distance(end), need);
   EXPECT_LE((end - r.horizon.p_W.head<2>()).norm(), need + 0.1);  // pushed across, no further
   EXPECT_TRUE(r.feasible) << r.failure;
+}
+
+/// A sensing gap (a camera blackout): the map of the L corridor's second leg ends in a frontier
+/// across it 3 m ahead and stops growing. With the map older than sensing_gap_s the cycle
+/// continues the last plan past that frontier, up the middle of the corridor, at the speed
+/// the plan ended at, and is feasible (the transcription uses the map, unknown = free); a
+/// fresh map, or the option off, plans to the frontier as before. The gap lasts
+/// sensing_gap_recovery_s past the last stale map.
+TEST_F(NmpcPlannerTest, InASensingGapTheCycleContinuesThePlanPastTheStaleFrontier) {
+  const OccupancyGrid2D current = lCorridorSeenToFiveAndAHalf();
+  const auto observed = mapping::MapSnapshot::build(current, mapping::UnknownPolicy::kFree, 0, 1);
+  const Eigen::Vector3d p0{14.5, 2.0, 1.5};
+  const model::TrimResult slow = model::trimLevelFlight(airframe_, 3.0);
+  auto frontiers = std::make_shared<mapping::FrontierSet>(mapping::FrontierSearch().find(current, p0.head<2>()));
+  ASSERT_FALSE(frontiers->empty());
+  const mapping::DistanceField2D known = knownSpaceField(current, p0.head<2>(), 0.8);
+  NmpcOptions o = deterministicOptions();
+  o.geometry.horizon.method = HorizonMethod::kFrontierPrediction;
+  o.known_space = true;
+  ASSERT_EQ(o.sensing_gap_s, 0.3);  // the default
+  const auto cycle = [&](NmpcPlanner& planner, double t_s, double age_s, const PlanResult* previous) {
+    PlanRequest req = request(p0, M_PI / 2, core::secondsToNs(t_s));
+    req.x_now = slow.stateAt(p0, M_PI / 2);
+    req.command.held_input = slow.u;
+    req.map = observed;
+    req.current_grid = &current;
+    req.frontiers = frontiers;
+    req.known_field = &known;
+    req.map_age_s = age_s;
+    req.previous = previous;
+    if (previous != nullptr && previous->feasible) req.last_feasible = &previous->trajectory;
+    return planner.plan(req);
+  };
+  NmpcPlanner planner(airframe_, o, 5);
+  const PlanResult fresh = cycle(planner, 0.0, 0.05, nullptr);
+  report("fresh map", fresh);
+  ASSERT_TRUE(fresh.feasible) << fresh.failure;
+  ASSERT_EQ(fresh.horizon.rule, HorizonRule::kFrontierIntersection);
+  EXPECT_FALSE(fresh.sensing_gap);
+  EXPECT_LT(fresh.horizon.p_W.y(), 5.6);
+
+  const PlanResult gap = cycle(planner, 0.4, 0.45, &fresh);
+  report("sensing gap", gap);
+  EXPECT_TRUE(gap.sensing_gap);
+  EXPECT_EQ(gap.horizon.rule, HorizonRule::kSensingGap);
+  EXPECT_STREQ(horizonRuleName(gap.horizon.rule), "sensing_gap");
+  EXPECT_GT(gap.horizon.p_W.y(), 6.0) << "past the stale frontier";
+  EXPECT_NEAR(gap.horizon.p_W.x(), 14.5, 0.4) << "up the middle of the 3 m corridor";
+  const double v_end = fresh.trajectory.x.back().segment<3>(core::sx::kVel).norm();
+  EXPECT_LE(gap.horizon.v_W.norm(), std::max(v_end, o.geometry.speed.v_min_mps) + 1e-9);
+  ASSERT_TRUE(gap.feasible) << gap.failure;
+  double y_max = 0.0;
+  for (const auto& x : gap.trajectory.x) y_max = std::max(y_max, x[core::sx::kPos + 1]);
+  EXPECT_GT(y_max, 5.8) << "the trajectory leaves the known space";
+
+  // Fresh again 0.2 s after the last stale map: still the gap (recovery 0.5 s); 0.6 s after: not.
+  const PlanResult recovering = cycle(planner, 0.6, 0.05, &gap);
+  EXPECT_TRUE(recovering.sensing_gap);
+  const PlanResult over = cycle(planner, 1.0, 0.05, &recovering);
+  EXPECT_FALSE(over.sensing_gap);
+  EXPECT_EQ(over.horizon.rule, HorizonRule::kFrontierIntersection);
+
+  NmpcOptions off = o;
+  off.sensing_gap_s = 0.0;
+  NmpcPlanner without(airframe_, off, 5);
+  const PlanResult first = cycle(without, 0.0, 0.05, nullptr);
+  ASSERT_TRUE(first.feasible) << first.failure;
+  const PlanResult stale = cycle(without, 0.4, 0.45, &first);
+  EXPECT_FALSE(stale.sensing_gap);
+  EXPECT_EQ(stale.horizon.rule, HorizonRule::kFrontierIntersection);
+}
+
+TEST(SensingGapKeys, OnByDefaultAndValidatedNamingTheKey) {
+  const core::ConfigNode control = core::ConfigNode::parse("{}", "test");
+  const NmpcOptions d = NmpcOptions::fromConfig(core::ConfigNode::parse("{}", "test"), control);
+  EXPECT_DOUBLE_EQ(d.sensing_gap_s, 0.3);
+  EXPECT_DOUBLE_EQ(d.sensing_gap_extension_m, 6.0);
+  EXPECT_DOUBLE_EQ(d.sensing_gap_recovery_s, 0.5);
+  EXPECT_NE(d.describe().find("sensing gap after 0.3 s"), std::string::npos) << d.describe();
+  const NmpcOptions set = NmpcOptions::fromConfig(
+      core::ConfigNode::parse("{sensing_gap_s: 0, sensing_gap_extension_m: 3, sensing_gap_recovery_s: 1}", "test"),
+      control);
+  EXPECT_DOUBLE_EQ(set.sensing_gap_s, 0.0);
+  EXPECT_DOUBLE_EQ(set.sensing_gap_extension_m, 3.0);
+  EXPECT_DOUBLE_EQ(set.sensing_gap_recovery_s, 1.0);
+  EXPECT_NE(set.describe().find("sensing gap off"), std::string::npos);
+  for (const char* bad : {"{sensing_gap_s: -1}", "{sensing_gap_extension_m: 0.1}", "{sensing_gap_recovery_s: 11}"}) {
+    try {
+      (void)NmpcOptions::fromConfig(core::ConfigNode::parse(bad, "test"), control);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const core::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("sensing_gap_"), std::string::npos) << bad << ": " << e.what();
+    }
+  }
 }
 
 /// The caps a lockstep run used to zero in the mission: without a budget clock they do

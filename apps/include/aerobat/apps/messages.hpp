@@ -81,6 +81,7 @@ struct PlanRecord {
   std::string failure;              ///< why the cycle was infeasible (empty when feasible)
   bool recovery = false;            ///< the transcription posed the recovery box (planner.recovery)
   double exit_heading_rad = std::numeric_limits<double>::quiet_NaN();  ///< the policy's exit heading (NaN: none or no policy)
+  double map_age_s = 0.0;  ///< age of the map's newest sensor data at the cycle (0: known map)
   /// The visibility cost (when on): features in the problem, Σ_k Σ_i σ of the first feasible
   /// iterate and of the plan, and the iterations spent on the cost.
   int features = 0;

@@ -20,7 +20,9 @@
 /// frontiers (§6.4.3). With planner.known_space (default for the frontier methods) the task
 /// also builds, once per cycle, the current map's known-space field (unknown = obstacle, the
 /// vehicle's footprint free; planning/known_space.hpp) for the transcription, so frontier
-/// trajectories stay in space the sensor has seen free. Holding the true world in the planning task exists only for this
+/// trajectories stay in space the sensor has seen free. In an observed map the request
+/// carries the map's age and the newest feasible trajectory, for the planner's sensing-gap
+/// dead reckoning (NmpcOptions::sensing_gap_s). Holding the true world in the planning task exists only for this
 /// experiment (the thesis' stand-in for a learned map predictor); nothing else here reads it.
 
 #include <memory>
@@ -45,6 +47,9 @@ class PlanningTask final : public middleware::Task {
     unsigned long seed = 1;
     Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
     double prediction_s = 0.0;  ///< perfect map prediction horizon, s (0 = none)
+    /// The map is built from the sensors (map: observed): the cycle passes its age, the time
+    /// since the newest sensor data in it, to the planner's sensing-gap test.
+    bool observed_map = false;
     /// The true world the predictor reads (the app's view of the sim); null unless prediction_s > 0.
     std::unique_ptr<mapping::TrueWorldView> true_world;
     /// The perfect map predictor over `true_world` (thesis §6.4.2); null unless prediction_s > 0.
@@ -77,7 +82,8 @@ class PlanningTask final : public middleware::Task {
   /// The planning map for this cycle: the current snapshot or its prediction.
   [[nodiscard]] MapPtr predictedMap(const EstimateMsg& estimate, core::TimeNs t_now_ns);
   /// What the cycle did, for telemetry.
-  [[nodiscard]] std::shared_ptr<PlanRecord> record(const planning::PlanResult& result, const EstimateMsg& est) const;
+  [[nodiscard]] std::shared_ptr<PlanRecord> record(const planning::PlanResult& result, const EstimateMsg& est,
+                                                    double map_age_s) const;
   /// The cycle's problem and its field's source, for --record-problems (before last_ moves on:
   /// its trajectory was the warm start).
   [[nodiscard]] std::shared_ptr<RecordedProblem> recordedProblem(const planning::PlanResult& result,

@@ -27,6 +27,7 @@ enum class HorizonRule : std::uint8_t {
   kPathEnd,             ///< the path ends before T_H short of the goal (approximate RRT)
   kFrontierMidpoint,    ///< mean cell of the first frontier the path crosses (thesis §6.4.1)
   kFrontierIntersection,  ///< where the predicted-map path crosses a frontier (thesis §6.4.3)
+  kSensingGap,          ///< the time horizon on a sensing-gap path (NmpcOptions::sensing_gap_s)
 };
 
 const char* horizonRuleName(HorizonRule r) noexcept;

@@ -146,6 +146,25 @@ struct NmpcOptions {
   /// planner.exit_clear_m, planner.exit_max_turn_rad: the exit heading every policy carries
   /// for the hold that may follow it (exit_heading.hpp; exit_clear_m 0 = none).
   ExitHeadingOptions exit;
+  /// planner.sensing_gap_s (frontier methods; 0 = off): a map whose newest sensor data is
+  /// older than this at the cycle (PlanRequest::map_age_s: a camera blackout, a LIDAR
+  /// dropout) has a stale frontier, and the vehicle, which cannot stop, reaches it within
+  /// the gap: every plan to it then ends at or behind the vehicle and fails. In a sensing
+  /// gap the cycle dead-reckons instead: its path is the newest feasible plan's trajectory
+  /// from the start on, continued straight for sensing_gap_extension_m out through the
+  /// middle of the frontier that plan ended at, along the corridor's way on
+  /// (sensing_gap.hpp; without a frontier there, along the plan's final heading), cut where
+  /// it would leave the RRT's clearance in the map (unknown = free). The horizon is the time
+  /// horizon on it (frontier_max_horizon_s, rule sensing_gap, at the speed that plan ended
+  /// at), and the transcription uses the map's field, not the known-space one. Later gap
+  /// cycles keep the first one's direction; normal planning resumes sensing_gap_recovery_s
+  /// after the last stale map (docs/usage.md, Sensing gaps).
+  double sensing_gap_s = 0.3;
+  double sensing_gap_extension_m = 6.0;  ///< planner.sensing_gap_extension_m
+  /// planner.sensing_gap_recovery_s: the gap lasts this long past the last stale map (the
+  /// vehicle is left in a pocket of unknown space with frontiers beside and behind it until
+  /// the sensor has swept the space round it again).
+  double sensing_gap_recovery_s = 0.5;
   bool altitude_band = false;     ///< planner.altitude_band: keep the trajectory in [z_min_m, z_max_m] too
   double goal_tolerance_m = 0.5;  ///< the path's end counts as the goal within this (mission goal)
   double control_period_s = 0.01;  ///< control task period (its rate), for the start prediction
@@ -194,6 +213,9 @@ struct PlanResult {
   PlanTimings timings;
   std::string failure;  ///< why the cycle is infeasible (empty when feasible)
   bool recovery = false;  ///< the transcription posed the recovery box (NmpcOptions::recovery)
+  /// The cycle dead-reckoned through a sensing gap (NmpcOptions::sensing_gap_s): rrt_path is
+  /// the continued trajectory, no RRT was grown and no frontier chosen.
+  bool sensing_gap = false;
 };
 
 /// One planning cycle's inputs.
@@ -206,6 +228,12 @@ struct PlanRequest {
   Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
   std::shared_ptr<const mapping::MapSnapshot> map;
   const PlanResult* previous = nullptr;  ///< last cycle's result: warm start, RRT fast path
+  /// Age of the newest sensor data folded into `map` at t_now, s (observed maps; 0 for a
+  /// known map or when unknown): the sensing-gap test (NmpcOptions::sensing_gap_s).
+  double map_age_s = 0.0;
+  /// The newest feasible plan's trajectory (null: none yet), which a sensing-gap cycle
+  /// continues. Must outlive plan().
+  const core::Trajectory* last_feasible = nullptr;
   /// For the frontier horizon selectors (see HorizonContext): the current observed grid when
   /// `map` is a predicted one, and this cycle's frontier groups (null: they search).
   const mapping::OccupancyGrid2D* current_grid = nullptr;
@@ -257,6 +285,17 @@ class NmpcPlanner {
   /// The reusable part of the previous path joined to `start`, or empty.
   [[nodiscard]] std::vector<Eigen::Vector3d> reusablePath(const PlanRequest& request,
                                                           const Eigen::Vector3d& start) const;
+  /// This cycle is in a sensing gap (NmpcOptions::sensing_gap_s): its map is older than
+  /// sensing_gap_s, or one was within sensing_gap_recovery_s before. Notes a stale map's time.
+  [[nodiscard]] bool updateSensingGap(const PlanRequest& request);
+  /// The sensing-gap path (NmpcOptions::sensing_gap_s) from `start`, or empty when there is
+  /// no gap, no feasible plan to continue, or it runs into a wall.
+  [[nodiscard]] std::vector<Eigen::Vector3d> sensingGapPath(const PlanRequest& request,
+                                                            const Eigen::Vector3d& start) const;
+  /// The obstacle field of the transcription and the horizon state: the known-space field
+  /// when the request has one (and the cycle is not in a sensing gap), else the map's.
+  [[nodiscard]] static const mapping::DistanceField2D* obstacleField(const PlanRequest& request,
+                                                                      const PlanResult& res);
   /// t_now + latency, moved forward to the previous trajectory's next knot when warm starting.
   [[nodiscard]] core::TimeNs startTime(core::TimeNs t_now_ns, const core::Trajectory* previous) const;
   /// Move an on-path horizon point that lies closer than r to the known field's obstacles
@@ -275,6 +314,7 @@ class NmpcPlanner {
   std::vector<model::TrimResult> trims_;  ///< ascending speed
   FrontierChooser chooser_;
   std::uint64_t seq_ = 0;
+  core::TimeNs last_stale_ns_ = -1;  ///< the last cycle whose map was older than sensing_gap_s
 };
 
 }  // namespace aerobat::planning
