@@ -93,6 +93,8 @@ std::shared_ptr<RecordedProblem> PlanningTask::recordedProblem(const planning::P
 }
 
 void PlanningTask::step(core::TimeNs t_release_ns) {
+  std::optional<core::TimeNs> t_budget0_ns;  // the cycle budget counts from here
+  if (o_.budget_clock != nullptr) t_budget0_ns = o_.budget_clock->nowNs();
   ++cycle_;
   t_last_release_ns_ = t_release_ns;
   MapPtr map;
@@ -128,6 +130,7 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
     if (f.generation > 0 && f.value) req.features = {f.value, &f.value->p_W};  // aliases the message
   }
   req.budget_clock = o_.budget_clock;
+  req.budget_start_ns = t_budget0_ns;
   req.timing_clock = &timing_clock_;
   req.previous = last_.get();
   if (o_.observed_map) req.map_age_s = core::nsToSeconds(t_release_ns - map_->tSampleNs());

@@ -336,7 +336,8 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   TranscriptionStats& st = result.stats;
   // Only with a clock: the cap (max_solve_ms > 0) and the solve time; without one, iteration
   // caps alone end the solve and solve_ms stays 0.
-  const bool capped = clock != nullptr && options_.max_solve_ms > 0.0;
+  const double cap_ms = solveCapMs(options_, problem);
+  const bool capped = clock != nullptr && cap_ms > 0.0;
   const auto elapsedMs = [&] { return clock != nullptr ? core::msSince(*clock, t0_ns) : 0.0; };
 
   obstacles_.field = problem.field;
@@ -389,7 +390,7 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
   for (int round = 0; round < rounds && !feasible(m); ++round) {
     double remaining_s = 0.0;
     if (capped) {
-      remaining_s = (options_.max_solve_ms - elapsedMs()) * 1e-3;
+      remaining_s = (cap_ms - elapsedMs()) * 1e-3;
       if (remaining_s <= 0.0) {
         st.hit_time_cap = true;
         break;
@@ -408,7 +409,7 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
       radius = std::clamp(summary.iterations.back().trust_region_radius, kMinCarriedRadius, kInitialTrustRegionRadius);
     }
     m = measure();
-    if (capped && elapsedMs() >= options_.max_solve_ms) st.hit_time_cap = true;
+    if (capped && elapsedMs() >= cap_ms) st.hit_time_cap = true;
     if (feasible(m) || st.hit_time_cap) break;
     const int done = round + 1;
     if (options_.hopeless_infeasibility > 0.0 && done == options_.hopeless_after_rounds && done < rounds &&
@@ -440,7 +441,7 @@ TranscriptionResult DirectTranscription::Impl::solve(const TranscriptionProblem&
       const auto remaining_s = [&]() -> double {
         if (!capped && !vis_capped) return 0.0;  // 0 = no Ceres time limit
         double left_ms = std::numeric_limits<double>::infinity();
-        if (capped) left_ms = options_.max_solve_ms - elapsedMs();
+        if (capped) left_ms = cap_ms - elapsedMs();
         if (vis_capped) left_ms = std::min(left_ms, options_.visibility.max_ms - (elapsedMs() - phase_start_ms));
         return left_ms > 0.0 ? left_ms * 1e-3 : -1.0;
       };

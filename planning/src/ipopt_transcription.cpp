@@ -297,7 +297,8 @@ TranscriptionResult IpoptTranscription::Impl::solve(const TranscriptionProblem& 
   TranscriptionResult result;
   TranscriptionStats& st = result.stats;
   // Only with a clock: the caps and the solve time; without one, iteration caps alone.
-  const bool capped = clock != nullptr && options_.max_solve_ms > 0.0;
+  const double cap_ms = solveCapMs(options_, problem);
+  const bool capped = clock != nullptr && cap_ms > 0.0;
   const auto elapsedMs = [&] { return clock != nullptr ? core::msSince(*clock, t0_ns) : 0.0; };
 
   obstacles_.field = problem.field;
@@ -335,11 +336,11 @@ TranscriptionResult IpoptTranscription::Impl::solve(const TranscriptionProblem& 
   Ipopt::ApplicationReturnStatus status = Ipopt::Solve_Succeeded;
   detail::ConstraintMeasure m = measure();
   if (!feasible(m)) {
-    if (capped && elapsedMs() >= options_.max_solve_ms) {
+    if (capped && elapsedMs() >= cap_ms) {
       hit_time_cap_ = true;  // before the first run, as the Ceres backend's rounds
     } else {
       std::function<bool()> out_of_time;
-      if (capped) out_of_time = [&] { return elapsedMs() >= options_.max_solve_ms; };
+      if (capped) out_of_time = [&] { return elapsedMs() >= cap_ms; };
       Best first;
       status = run(Phase::kFeasibility, options_.al_rounds * options_.max_iterations, false, first, out_of_time, st);
       if (first.have) {  // Ipopt's final iterate is this one; take it bit for bit
@@ -361,7 +362,7 @@ TranscriptionResult IpoptTranscription::Impl::solve(const TranscriptionProblem& 
       if (capped || vis_capped) {
         out_of_time = [&, phase_start_ms] {
           const double now = elapsedMs();
-          return (capped && now >= options_.max_solve_ms) ||
+          return (capped && now >= cap_ms) ||
                  (vis_capped && now - phase_start_ms >= options_.visibility.max_ms);
         };
       }

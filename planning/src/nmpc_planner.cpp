@@ -115,6 +115,7 @@ NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core:
   o.sensing_gap_s = planner.getNumber("sensing_gap_s", d.sensing_gap_s, 0.0, 10.0);
   o.sensing_gap_extension_m = planner.getNumber("sensing_gap_extension_m", d.sensing_gap_extension_m, 0.5, 50.0);
   o.sensing_gap_recovery_s = planner.getNumber("sensing_gap_recovery_s", d.sensing_gap_recovery_s, 0.0, 10.0);
+  o.cycle_budget_ms = planner.getNumber("cycle_budget_ms", d.cycle_budget_ms, 0.0, 60'000.0);
   return o;
 }
 
@@ -125,7 +126,13 @@ std::string NmpcOptions::describe() const {
      << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", known space " << (known_space ? "on" : "off") << " (footprint " << known_space_footprint_m << " m, dilation " << known_space_dilation_m << " m beyond " << known_space_dilation_open_m << " m of walls)"
      << ", frontier choice " << (frontier_cost_choice ? "cost" : "rrt")
      << ", recovery " << (recovery ? "box " + formatStateBox(recovery_final_box) : std::string("off"))
-     << ", sensing gap ";
+     << ", cycle budget ";
+  if (cycle_budget_ms > 0.0) {
+    os << cycle_budget_ms << " ms";
+  } else {
+    os << "off";
+  }
+  os << ", sensing gap ";
   if (sensing_gap_s > 0.0) {
     os << "after " << sensing_gap_s << " s (" << sensing_gap_extension_m << " m on, " << sensing_gap_recovery_s
        << " s after)";
@@ -465,6 +472,9 @@ void NmpcPlanner::clipToKnownSpace(const TimedPath& path, const mapping::Distanc
 
 PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   const Stopwatch total(request.timing_clock);
+  const core::WallClock* budget = request.budget_clock;
+  const bool cycle_budget = budget != nullptr && options_.cycle_budget_ms > 0.0;
+  const core::TimeNs t_budget0_ns = cycle_budget ? request.budget_start_ns.value_or(budget->nowNs()) : 0;
   PlanResult res;
   res.seq = ++seq_;
   res.t_plan_ns = request.t_now_ns;
@@ -527,6 +537,11 @@ PlanResult NmpcPlanner::plan(const PlanRequest& request) {
   const double t_extra = onFrontier(res.horizon.rule) && off_path_m > 1e-6 ? off_path_m / v_cross : 0.0;
   problem.guide_duration_s = res.horizon.t_s + t_extra;
   problem.guide_p_W = guidePositions(path, res.horizon.t_s, res.horizon.p_W, t_extra, n);
+  if (cycle_budget) {
+    // What the cycle has left caps the solve; 1 µs when nothing is left (a cap of 0 is none).
+    constexpr double kNothingLeft_ms = 1e-3;
+    problem.max_solve_ms = std::max(options_.cycle_budget_ms - core::msSince(*budget, t_budget0_ns), kNothingLeft_ms);
+  }
   TranscriptionResult tr = transcription_->solve(problem, warm, request.budget_clock);
   problem.field = nullptr;  // the result does not keep the map alive
   res.transcription = tr.stats;

@@ -264,6 +264,14 @@ TEST(IpoptTranscription, TheWallClockCapActsOnlyOnTheClockPassed) {
   EXPECT_GT(uncapped.stats.iterations, cut.stats.iterations);
   EXPECT_EQ(uncapped.stats.solve_ms, 0.0);
   std::printf("out of reach: %s\n", uncapped.stats.message.c_str());
+  // The problem's own cap (the planner's cycle budget) caps it as well: the smaller applies.
+  o.max_solve_ms = 0.0;
+  const auto budgeted = makeTranscriptionSolver(h.dyn, o);
+  prob.max_solve_ms = 5.0;
+  const SteppingClock late_again(10 * core::kNsPerMs);
+  const TranscriptionResult none_again = budgeted->solve(prob, nullptr, &late_again);
+  EXPECT_TRUE(none_again.stats.hit_time_cap);
+  EXPECT_EQ(none_again.stats.al_rounds, 0);
 }
 
 }  // namespace

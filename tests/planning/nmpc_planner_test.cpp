@@ -450,5 +450,54 @@ TEST_F(NmpcPlannerTest, ABudgetClockEndsTheSolvesEarly) {
   EXPECT_GT(r2.timings.total_ms, 0.0);  // the timings read the timing clock
 }
 
+/// planner.cycle_budget_ms: what the cycle has left of it caps the solve, counted from the
+/// request's budget_start_ns. A cycle that has used its budget before the solve (here: the
+/// start 1 s back on the budget clock) ends the transcription at its first check, infeasible;
+/// with budget to spare the cycle is the one planned without a cycle budget.
+TEST_F(NmpcPlannerTest, TheCycleBudgetCapsTheSolveWithWhatTheCycleHasLeft) {
+  const core::ConfigNode control = core::ConfigNode::parse("{}", "test");
+  EXPECT_DOUBLE_EQ(NmpcOptions::fromConfig(core::ConfigNode::parse("{}", "test"), control).cycle_budget_ms, 0.0);
+  EXPECT_DOUBLE_EQ(
+      NmpcOptions::fromConfig(core::ConfigNode::parse("{cycle_budget_ms: 40}", "test"), control).cycle_budget_ms,
+      40.0);
+  try {
+    (void)NmpcOptions::fromConfig(core::ConfigNode::parse("{cycle_budget_ms: -1}", "test"), control);
+    ADD_FAILURE() << "a negative cycle budget was accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("cycle_budget_ms"), std::string::npos) << e.what();
+  }
+
+  NmpcOptions o = deterministicOptions();
+  o.geometry.rrt.time_cap_ms = 0.0;
+  o.transcription.max_solve_ms = 0.0;
+  o.cycle_budget_ms = 50.0;
+  const SteppingClock clock(core::kNsPerMs);
+  PlanRequest req = request({2.5, 2.5, 1.5}, 0.0);
+  req.budget_clock = &clock;
+
+  NmpcPlanner spent(airframe_, o, 7);
+  req.budget_start_ns = clock.nowNs() - core::kNsPerSec;
+  const PlanResult late = spent.plan(req);
+  EXPECT_EQ(late.rrt_status, RrtStatus::kSolved);
+  EXPECT_FALSE(late.feasible);
+  EXPECT_TRUE(late.transcription.hit_time_cap);
+  EXPECT_EQ(late.transcription.al_rounds, 0);
+  EXPECT_EQ(late.failure.rfind("transcription:", 0), 0U) << late.failure;
+
+  o.cycle_budget_ms = 1e6;
+  NmpcPlanner spare(airframe_, o, 7);
+  req.budget_start_ns = clock.nowNs();
+  const PlanResult in_time = spare.plan(req);
+  NmpcOptions off = o;
+  off.cycle_budget_ms = 0.0;
+  NmpcPlanner unbudgeted(airframe_, off, 7);
+  req.budget_start_ns.reset();
+  const PlanResult reference = unbudgeted.plan(req);
+  ASSERT_TRUE(in_time.feasible) << in_time.failure;
+  EXPECT_FALSE(in_time.transcription.hit_time_cap);
+  ASSERT_EQ(in_time.trajectory.x.size(), reference.trajectory.x.size());
+  for (std::size_t k = 0; k < in_time.trajectory.x.size(); ++k) EXPECT_EQ(in_time.trajectory.x[k], reference.trajectory.x[k]);
+}
+
 }  // namespace
 }  // namespace aerobat::planning

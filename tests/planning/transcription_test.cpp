@@ -280,6 +280,31 @@ TEST_F(TranscriptionTest, WallClockCapOnTheClockPassedEndsTheSolveAndIsReported)
   EXPECT_GT(r.stats.solve_ms, 5.0);
 }
 
+/// TranscriptionProblem::max_solve_ms (the planner's cycle budget) caps a solve like the
+/// option, and of the two the smaller applies (solveCapMs).
+TEST_F(TranscriptionTest, TheProblemsOwnCapEndsTheSolveAndTheSmallerCapApplies) {
+  TranscriptionOptions o = options_;
+  o.max_solve_ms = 0.0;
+  DirectTranscription dt(dyn_, o);
+  TranscriptionProblem p = problem({35, 10, 1.5}, 0.0, *open_);
+  p.max_solve_ms = 5.0;
+  const SteppingClock clock(10 * core::kNsPerMs);  // the cap has passed at the first look
+  const TranscriptionResult r = dt.solve(p, nullptr, &clock);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_TRUE(r.stats.hit_time_cap);
+  EXPECT_EQ(r.stats.al_rounds, 0);
+
+  TranscriptionOptions both = options_;
+  EXPECT_DOUBLE_EQ(solveCapMs(both, TranscriptionProblem{}), 0.0);
+  both.max_solve_ms = 30.0;
+  EXPECT_DOUBLE_EQ(solveCapMs(both, TranscriptionProblem{}), 30.0);
+  EXPECT_DOUBLE_EQ(solveCapMs(both, p), 5.0);
+  p.max_solve_ms = 50.0;
+  EXPECT_DOUBLE_EQ(solveCapMs(both, p), 30.0);
+  both.max_solve_ms = 0.0;
+  EXPECT_DOUBLE_EQ(solveCapMs(both, p), 50.0);
+}
+
 TEST_F(TranscriptionTest, WithoutAClockTheWallClockCapDoesNothing) {
   TranscriptionOptions capped = options_;
   capped.max_solve_ms = 1e-6;  // would expire before the first round on any clock

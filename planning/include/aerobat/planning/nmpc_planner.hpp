@@ -165,6 +165,13 @@ struct NmpcOptions {
   /// vehicle is left in a pocket of unknown space with frontiers beside and behind it until
   /// the sensor has swept the space round it again).
   double sensing_gap_recovery_s = 0.5;
+  /// planner.cycle_budget_ms (0 = off): with a budget clock (real time, `--exec-time
+  /// measured`), the transcription may run only until the cycle has used this long since
+  /// PlanRequest::budget_start_ns (TranscriptionProblem::max_solve_ms, beside
+  /// max_solve_ms), so a cycle whose RRT or map work ran long still ends near the budget;
+  /// a solve left nothing gets 1 µs and ends infeasible at its first check. Set it some ms
+  /// below the planning deadline: the TVLQR gains and the output follow the solve.
+  double cycle_budget_ms = 0.0;
   bool altitude_band = false;     ///< planner.altitude_band: keep the trajectory in [z_min_m, z_max_m] too
   double goal_tolerance_m = 0.5;  ///< the path's end counts as the goal within this (mission goal)
   double control_period_s = 0.01;  ///< control task period (its rate), for the start prediction
@@ -250,6 +257,9 @@ struct PlanRequest {
   /// null or empty = none, and the cost has nothing to add. Copied into PlanResult::problem
   /// whether the cost is on or not (recorded problems replay both ways).
   std::shared_ptr<const std::vector<Eigen::Vector3d>> features;
+  /// The budget clock's reading when the cycle began (the planning task's step start; none:
+  /// at plan()'s entry): NmpcOptions::cycle_budget_ms counts from it.
+  std::optional<core::TimeNs> budget_start_ns;
   /// The clock the wall-clock caps run on (rrt_time_cap_ms, max_solve_ms, the best-of-N
   /// budget): real time passes one; null (lockstep) = no wall-clock caps, only iteration caps.
   const core::WallClock* budget_clock = nullptr;

@@ -42,7 +42,20 @@ struct TranscriptionProblem {
   /// Features l_i of eq. 5.2 (world frame, newest first); used when options.visibility is
   /// enabled, the first visibility.max_features of them.
   std::vector<Eigen::Vector3d> features_W;
+  /// > 0: a wall-clock cap on this solve, ms, beside options.max_solve_ms (the smaller of
+  /// the two set applies; solveCapMs): what is left of the planning cycle's budget
+  /// (NmpcOptions::cycle_budget_ms). Like max_solve_ms, it applies only with a clock.
+  double max_solve_ms = 0.0;
 };
+
+/// The cap a solve of `problem` runs under, ms (0 = none): the smaller of options.max_solve_ms
+/// and problem.max_solve_ms where set (> 0).
+[[nodiscard]] inline double solveCapMs(const TranscriptionOptions& options, const TranscriptionProblem& problem) noexcept {
+  const double a = options.max_solve_ms;
+  const double b = problem.max_solve_ms;
+  if (a > 0.0 && b > 0.0) return a < b ? a : b;
+  return a > 0.0 ? a : (b > 0.0 ? b : 0.0);
+}
 
 struct TranscriptionStats {
   /// Solver runs: augmented-Lagrangian rounds (ceres) or Ipopt solves (ipopt); 0 when none
