@@ -62,6 +62,14 @@ NmpcOptions deterministicOptions() {
   return o;
 }
 
+/// deterministicOptions() with the frontier_prediction horizon, planning in known space.
+NmpcOptions knownSpaceFrontierOptions() {
+  NmpcOptions o = deterministicOptions();
+  o.geometry.horizon.method = HorizonMethod::kFrontierPrediction;
+  o.known_space = true;
+  return o;
+}
+
 class NmpcPlannerTest : public ::testing::Test {
  protected:
   model::AirframeParams airframe_ = edge540();
@@ -286,9 +294,7 @@ TEST_F(NmpcPlannerTest, FrontierIntersectionHorizonIsPushedAcrossTheFrontier) {
   auto frontiers = std::make_shared<mapping::FrontierSet>(mapping::FrontierSearch().find(current, p0.head<2>()));
   ASSERT_FALSE(frontiers->empty());
   const mapping::DistanceField2D known = knownSpaceField(current, p0.head<2>(), 0.8);
-  NmpcOptions o = deterministicOptions();
-  o.geometry.horizon.method = HorizonMethod::kFrontierPrediction;
-  o.known_space = true;
+  NmpcOptions o = knownSpaceFrontierOptions();
   NmpcPlanner planner(airframe_, o, 3);
   PlanRequest req = request(p0, 0.0);
   req.current_grid = &current;
@@ -320,9 +326,7 @@ TEST_F(NmpcPlannerTest, InASensingGapTheCycleContinuesThePlanPastTheStaleFrontie
   auto frontiers = std::make_shared<mapping::FrontierSet>(mapping::FrontierSearch().find(current, p0.head<2>()));
   ASSERT_FALSE(frontiers->empty());
   const mapping::DistanceField2D known = knownSpaceField(current, p0.head<2>(), 0.8);
-  NmpcOptions o = deterministicOptions();
-  o.geometry.horizon.method = HorizonMethod::kFrontierPrediction;
-  o.known_space = true;
+  NmpcOptions o = knownSpaceFrontierOptions();
   ASSERT_EQ(o.sensing_gap_s, 0.3);  // the default
   const auto cycle = [&](NmpcPlanner& planner, double t_s, double age_s, const PlanResult* previous) {
     PlanRequest req = request(p0, M_PI / 2, core::secondsToNs(t_s));
