@@ -326,11 +326,11 @@ std::vector<Eigen::Vector3d> NmpcPlanner::sensingGapPath(const PlanRequest& requ
     reach = s;
   }
   if (reach >= kGapKnotSpacing_m) path.push_back(end + reach * dir);
+  double length = 0.0;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     if (!segmentValid(path[i], path[i + 1], field)) return {};
+    length += (path[i + 1] - path[i]).norm();
   }
-  double length = 0.0;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) length += (path[i + 1] - path[i]).norm();
   return length >= 2.0 * kGapKnotSpacing_m ? path : std::vector<Eigen::Vector3d>{};
 }
 
