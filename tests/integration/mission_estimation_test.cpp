@@ -55,6 +55,8 @@ TEST(MissionEstimation, UkfGetsTheWholePeriodAndCpu1AsDefaultsUnlessTheMissionSe
   EXPECT_EQ(imu.task("estimation").cpu, 1) << "away from the sim's render on CPU 0";
   EXPECT_EQ(imu.task("sim").cpu, 0);
   EXPECT_EQ(imu.task("control").cpu, 0);
+  EXPECT_EQ(imu.task("mapping").cpu, 0) << "below the sim and control, off the CPU estimation and planning share";
+  EXPECT_EQ(imu.task("planning").cpu, 1);
   const Mission set = loadMission(hallway(), {"estimator=ukf", "tasks.estimation.deadline_ms=4"});
   EXPECT_DOUBLE_EQ(set.task("estimation").deadlineMs(), 4.0);
 }
