@@ -126,12 +126,13 @@ def triage(run_dir, radius):
                 counts['u'] += 1
         out.append((c['t_plan_ns'] * 1e-9, c['result']['feasible'], counts))
     first_seen = next((t for t, _, k in out if k['o'] > 0), None)
-    last_feasible = max((t for t, ok, _ in out if ok), default=None)
+    infeasible_2s = sum(1 for t, ok, _ in out if not ok and t >= t_c - 2.0)
+    cycles_2s = sum(1 for t, _, _ in out if t >= t_c - 2.0)
     return {
         'run': run_dir, 'outcome': summary.get('outcome'), 't_collision': t_c, 'at': (xc, yc),
         'wall_cells': len(wall), 'first_in_map': first_seen,
         'lead_s': None if first_seen is None else t_c - first_seen,
-        'last_feasible': last_feasible, 'cycles': out,
+        'infeasible_2s': infeasible_2s, 'cycles_2s': cycles_2s, 'cycles': out,
     }
 
 
@@ -147,9 +148,9 @@ def main():
             continue
         r = triage(d, args.radius)
         lead = 'never' if r['lead_s'] is None else f"{r['lead_s']:.2f} s before"
-        lf = 'none' if r['last_feasible'] is None else f"{r['t_collision'] - r['last_feasible']:.2f} s before"
         print(f"{d}: {r['outcome']} at t={r['t_collision']:.2f} s ({r['at'][0]:.2f}, {r['at'][1]:.2f}); "
-              f"the wall hit ({r['wall_cells']} cells) in the planner's map since {lead}; last feasible plan {lf}")
+              f"the wall hit ({r['wall_cells']} cells) in the planner's map since {lead}; "
+              f"{r['infeasible_2s']} of the {r['cycles_2s']} cycles in the 2 s before it infeasible")
         for t, ok, k in (r['cycles'][-args.last:] if args.last > 0 else []):
             print(f"    t={t:.2f} feasible={int(ok)} wall cells occupied {k['o']} unknown {k['u']} free {k['f']}")
 
