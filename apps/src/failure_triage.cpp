@@ -167,6 +167,7 @@ const char* failureClassName(FailureClass c) noexcept {
     case FailureClass::kNone: return "none";
     case FailureClass::kEstimatorDivergence: return "estimator_divergence";
     case FailureClass::kNoFeasiblePlan: return "no_feasible_plan";
+    case FailureClass::kCollisionFloorCeiling: return "collision_floor_ceiling";
     case FailureClass::kCollisionPastGoal: return "collision_past_goal";
     case FailureClass::kCollisionRoom: return "collision_room";
     case FailureClass::kCollisionCorner: return "collision_corner";
@@ -228,16 +229,29 @@ Triage triageRun(const fs::path& run_dir, const sim::World* world, const TriageO
   for (std::size_t k = 0; k < traj.rows.size(); ++k) {
     closest = std::min(closest, (Eigen::Vector2d(cell(traj, k, "true_x"), cell(traj, k, "true_y")) - goal).norm());
   }
+  std::optional<sim::World> loaded;
+  if (!world) {
+    loaded.emplace(sim::World::loadFile(run.value("world", "")));
+    world = &*loaded;
+  }
+  // The floor or the ceiling, when the vehicle ended nearer to one of them than to any wall.
+  const double z = cell(traj, last, "true_z");
+  const double to_wall = world->signedDistance(t.where_W.x(), t.where_W.y());
+  if (std::isfinite(z) && std::min(z, world->wallHeight() - z) < to_wall) {
+    t.failure = FailureClass::kCollisionFloorCeiling;
+    const bool floor = z < 0.5 * world->wallHeight();
+    why << "collided with the " << (floor ? "floor" : "ceiling") << " at z = " << z << " m, "
+        << (floor ? z : world->wallHeight() - z) << " m from it and " << to_wall << " m from the nearest wall";
+    if (closest <= o.past_goal_m) why << ", after passing " << closest << " m from the goal";
+    if (infeasible > 0) why << ", after " << infeasible << " planning cycles without a feasible plan";
+    t.detail = why.str();
+    return t;
+  }
   if (closest <= o.past_goal_m) {
     t.failure = FailureClass::kCollisionPastGoal;
     why << "collided after passing " << closest << " m from the goal";
     t.detail = why.str();
     return t;
-  }
-  std::optional<sim::World> loaded;
-  if (!world) {
-    loaded.emplace(sim::World::loadFile(run.value("world", "")));
-    world = &*loaded;
   }
   why << "collided at (" << t.where_W.x() << ", " << t.where_W.y() << ")";
   if (widerThanCorridor(*world, t.where_W, o)) {

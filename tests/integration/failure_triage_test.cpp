@@ -45,6 +45,7 @@ struct RunFolder {
   std::vector<int> feasible;            ///< per planning cycle
   std::vector<std::string> events;
   Eigen::Vector2d goal = Eigen::Vector2d(30, 30);
+  double z_last = 1.5;  ///< true z of the last row (1.5 m before it)
 };
 
 fs::path write(const std::string& name, const RunFolder& r) {
@@ -58,7 +59,9 @@ fs::path write(const std::string& name, const RunFolder& r) {
   std::ofstream traj(d / "trajectory.csv");
   traj << "t,true_x,true_y,true_z,est_pos_err_m\n";
   for (std::size_t k = 0; k < r.xy_err.size(); ++k) {
-    traj << 0.01 * static_cast<double>(k) << "," << r.xy_err[k].x() << "," << r.xy_err[k].y() << ",1.5," << r.xy_err[k].z() << "\n";
+    const double z = k + 1 == r.xy_err.size() ? r.z_last : 1.5;
+    traj << 0.01 * static_cast<double>(k) << "," << r.xy_err[k].x() << "," << r.xy_err[k].y() << "," << z << ","
+         << r.xy_err[k].z() << "\n";
   }
   std::ofstream plans(d / "plans.csv");
   plans << "t,seq,feasible,failure\n";
@@ -123,6 +126,21 @@ TEST(FailureTriage, NamesEveryClassFromTheOutputs) {
   past.goal = Eigen::Vector2d(13.0, 3.6);
   EXPECT_EQ(triage("past_goal", past), FailureClass::kCollisionPastGoal);
 
+  // The ceiling (3 m) at the goal, mid-corridor: nearer to it than to either wall.
+  RunFolder ceiling = past;
+  ceiling.xy_err = along(13.0);
+  ceiling.z_last = 2.72;
+  const Triage up = triageRun(write("ceiling", ceiling), &world);
+  EXPECT_EQ(up.failure, FailureClass::kCollisionFloorCeiling);
+  EXPECT_NE(up.detail.find("ceiling"), std::string::npos) << up.detail;
+  EXPECT_NE(up.detail.find("from the goal"), std::string::npos) << up.detail;
+  RunFolder floor = straight;
+  floor.z_last = 0.45;
+  EXPECT_EQ(triage("floor_by_a_wall", floor), FailureClass::kCollisionElsewhere)
+      << "0.35 m from the south wall, 0.45 m above the floor: the wall";
+  floor.xy_err = along(8.0);  // mid-corridor, 1.5 m from both walls
+  EXPECT_EQ(triage("floor", floor), FailureClass::kCollisionFloorCeiling);
+
   RunFolder drift = straight;
   drift.estimator = "ukf";
   drift.xy_err = along(8.0, 2.35, 1.6);
@@ -138,6 +156,7 @@ TEST(FailureTriage, NamesEveryClassFromTheOutputs) {
   aborted.outcome = "aborted";
   EXPECT_EQ(triage("aborted", aborted), FailureClass::kAborted);
   EXPECT_STREQ(failureClassName(FailureClass::kCollisionCorner), "collision_corner");
+  EXPECT_STREQ(failureClassName(FailureClass::kCollisionFloorCeiling), "collision_floor_ceiling");
 }
 
 TEST(FailureTriage, AFolderWithoutASummaryIsAnError) {

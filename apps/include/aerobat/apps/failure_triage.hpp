@@ -7,6 +7,8 @@
 ///
 ///   estimator_divergence  the estimate was off by more than divergence_error_m at the end, or
 ///                         the estimator was reset within divergence_window_s of it
+///   collision_floor_ceiling  collided with the floor or the ceiling: at the end the true
+///                         position is nearer to one of them than to any wall
 ///   collision_past_goal   collided after coming within past_goal_m of the goal
 ///   collision_room        collided where the free space is wider than a corridor: a point
 ///                         within room_probe_m has more than room_half_width_m to every wall
@@ -37,6 +39,7 @@ enum class FailureClass {
   kNone,
   kEstimatorDivergence,
   kNoFeasiblePlan,
+  kCollisionFloorCeiling,
   kCollisionPastGoal,
   kCollisionRoom,
   kCollisionCorner,
