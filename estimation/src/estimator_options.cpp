@@ -14,6 +14,7 @@ int getInt(const core::ConfigNode& cfg, const std::string& key, int fallback, in
 EstimatorOptions EstimatorOptions::fromConfig(const core::ConfigNode& cfg) {
   EstimatorOptions o;
   o.window = getInt(cfg, "window", o.window, 2, 40);
+  o.frame_stride = getInt(cfg, "frame_stride", o.frame_stride, 1, 10);
   o.max_frame_delay_s = cfg.getNumber("max_frame_delay_s", o.max_frame_delay_s, 0.0, 2.0);
   o.divergence_position_sigma_m =
       cfg.getNumber("divergence_position_sigma_m", o.divergence_position_sigma_m, 1e-3, 1e6);
@@ -69,6 +70,7 @@ EstimatorOptions EstimatorOptions::fromConfig(const core::ConfigNode& cfg) {
 void EstimatorOptions::validate() const {
   auto fail = [](const std::string& what) { throw core::ConfigError("estimation options: " + what); };
   if (window < 2) fail("window must be at least 2");
+  if (frame_stride < 1) fail("frame_stride must be at least 1");
   if (updater.min_track_length > window) {
     fail("min_track_length (" + std::to_string(updater.min_track_length) + ") must not exceed window (" +
          std::to_string(window) + ")");
@@ -88,7 +90,9 @@ void EstimatorOptions::validate() const {
 
 std::string EstimatorOptions::describe() const {
   std::ostringstream os;
-  os << "estimation (S-UKF-LG): window " << window << " clones, max frame delay " << max_frame_delay_s
+  os << "estimation (S-UKF-LG): window " << window << " clones";
+  if (frame_stride > 1) os << " (one per " << frame_stride << " frames)";
+  os << ", max frame delay " << max_frame_delay_s
      << " s, divergence at position sigma " << divergence_position_sigma_m << " m\n"
      << "  initial sigma: attitude " << initial_attitude_sigma << " rad, velocity " << initial_velocity_sigma
      << " m/s, position " << initial_position_sigma << " m\n"

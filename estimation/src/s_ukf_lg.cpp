@@ -58,6 +58,7 @@ void SUkfLg::reset(const NavState& initial) {
   out_gyro_ = initial.omega_B;
   last_good_ = toNav(out_, out_P_, out_gyro_);
   stats_ = SUkfLgStats{};
+  frames_seen_ = 0;
   status_.health = EstimatorHealth::kOk;
   status_.reason = DivergenceReason::kNone;
   status_.t_diverged_ns = 0;
@@ -143,6 +144,12 @@ void SUkfLg::processFrame(const FeatureFrame& frame) {
   }
   if (!frame.intrinsics.valid()) {
     ++stats_.frames_invalid;
+    return;
+  }
+  // frame_stride: the filter does not use the frames between strides (no clone, no update);
+  // the front end tracked their features, so the tracks go on into the next clone.
+  if (frames_seen_++ % static_cast<std::uint64_t>(options_.frame_stride) != 0) {
+    ++stats_.frames_skipped;
     return;
   }
   propagateFilterTo(t);

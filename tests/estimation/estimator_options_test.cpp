@@ -32,14 +32,17 @@ TEST(EstimatorOptions, DefaultsAreValidAndFollowTheThesis) {
   EXPECT_DOUBLE_EQ(o.imu.gyro_bias_sigma, 0.01);
   EXPECT_DOUBLE_EQ(o.updater.chi2_confidence, 0.95);
   EXPECT_EQ(load("estimation: {}\n").window, o.window);
+  EXPECT_EQ(o.frame_stride, 1);
   EXPECT_NE(o.describe().find("S-UKF-LG"), std::string::npos);
 }
 
 TEST(EstimatorOptions, ReadsTheMissionBlock) {
   const EstimatorOptions o = load(
-      "estimation:\n  window: 15\n  max_features: 200\n  grid_rows: 5\n  grid_cols: 6\n  chi2_confidence: 0.99\n"
+      "estimation:\n  window: 15\n  frame_stride: 2\n  max_features: 200\n  grid_rows: 5\n  grid_cols: 6\n  chi2_confidence: 0.99\n"
       "  feature_noise_px: 0.7\n  ukf_alpha: 0.01\n  ukf_kappa: 1.0\n  use_ransac: false\n  accel_noise_sigma: 0.5\n");
   EXPECT_EQ(o.window, 15);
+  EXPECT_EQ(o.frame_stride, 2);
+  EXPECT_NE(o.describe().find("one per 2 frames"), std::string::npos) << o.describe();
   EXPECT_EQ(o.front_end.max_features, 200);
   EXPECT_EQ(o.front_end.grid_rows, 5);
   EXPECT_EQ(o.front_end.grid_cols, 6);
@@ -60,6 +63,7 @@ TEST(EstimatorOptions, ErrorsNameFileKeyAndRange) {
   EXPECT_NE(errorOf("estimation:\n  feature_noise_px: abc\n").find("feature_noise_px"), std::string::npos);
   const std::string cross = errorOf("estimation:\n  window: 4\n  min_track_length: 6\n");
   EXPECT_NE(cross.find("min_track_length"), std::string::npos) << cross;
+  EXPECT_NE(errorOf("estimation:\n  frame_stride: 0\n").find("estimation.frame_stride"), std::string::npos);
   EXPECT_NE(errorOf("estimation:\n  klt_window_px: 10\n").find("odd"), std::string::npos);
   EXPECT_NE(errorOf("estimation:\n  windw: 10\n").find("windw"), std::string::npos);  // unknown key
 }

@@ -217,6 +217,35 @@ TEST_F(SUkfLgDriven, KeepsTheSlidingWindowAtItsSize) {
   }
 }
 
+TEST_F(SUkfLgDriven, FrameStrideClonesEveryKthFrameAndKeepsTracking) {
+  // Frames every 30 ms; with frame_stride 3 the clones are 90 ms apart, so the same window of 5
+  // spans three times as much flight, and the filter still updates and follows the truth.
+  EstimatorOptions o;
+  o.window = 5;
+  o.frame_stride = 3;
+  SUkfLg f(o);
+  start(f);
+  fly(f, 0, core::secondsToNs(1.5));
+  const SUkfLgStats& s = f.stats();
+  EXPECT_EQ(s.frames, s.frames_processed + s.frames_skipped);
+  EXPECT_EQ(s.frames_processed, (s.frames + 2) / 3);  // the 1st, 4th, 7th, ... frame
+  const auto& clones = f.filterState().clones;
+  ASSERT_EQ(static_cast<int>(clones.size()), 5);
+  for (std::size_t i = 1; i < clones.size(); ++i) {
+    EXPECT_EQ(clones[i].t_ns - clones[i - 1].t_ns, 9 * kDt);
+  }
+  EXPECT_GT(s.updates, 5U);
+  EXPECT_GT(s.features_used, 20U);
+  const NavState now = f.current();
+  EXPECT_LT((now.p_W - flight_.at(core::nsToSeconds(now.t_ns)).p_W).norm(), 0.3);
+  // A stride of 1 clones every frame (the default).
+  SUkfLg every(EstimatorOptions{});
+  start(every);
+  fly(every, 0, core::secondsToNs(1.5));
+  EXPECT_EQ(every.stats().frames_processed, every.stats().frames);
+  EXPECT_EQ(every.stats().frames_skipped, 0U);
+}
+
 TEST_F(SUkfLgDriven, NanImuSampleIsDetectedAndResetRecovers) {
   SUkfLg f;
   EXPECT_EQ(f.status().health, EstimatorHealth::kUninitialised);

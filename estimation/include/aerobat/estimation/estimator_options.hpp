@@ -72,6 +72,9 @@ struct UpdaterOptions {
 /// Everything S-UKF-LG needs.
 struct EstimatorOptions {
   int window = 12;                 ///< camera clones in the sliding window (W)
+  /// Every frame_stride-th frame becomes a clone and an update; the front end still tracks every
+  /// frame (1: every frame). A stride of k spans the window over k times as much flight.
+  int frame_stride = 1;
   double max_frame_delay_s = 0.1;  ///< the filter lags the IMU by this much to accept late frames
   double divergence_position_sigma_m = 100.0;  ///< position sigma (any axis) above this = diverged
   double initial_attitude_sigma = 0.01;  ///< rad, when reset() gives no covariance
@@ -81,7 +84,7 @@ struct EstimatorOptions {
   FrontEndOptions front_end;
   UpdaterOptions updater;
 
-  /// Keys (all optional): window, max_frame_delay_s, divergence_position_sigma_m,
+  /// Keys (all optional): window, frame_stride, max_frame_delay_s, divergence_position_sigma_m,
   /// initial_attitude_sigma, initial_velocity_sigma, initial_position_sigma,
   /// accel_noise_sigma, gyro_noise_sigma, accel_bias_sigma, gyro_bias_sigma, accel_bias_walk,
   /// gyro_bias_walk, max_features, grid_rows, grid_cols, fast_threshold,

@@ -17,7 +17,8 @@
 /// at its own time. current() / stateAt(t) are the filter propagated through the buffered IMU
 /// samples (IMU block of the covariance included), refreshed after every update.
 ///
-/// Sliding window and marginalisation: one clone per frame, at most `window` clones. At each
+/// Sliding window and marginalisation: one clone per frame (per frame_stride frames), at most
+/// `window` clones. At each
 /// frame the features whose track ended, and -- when the window is full -- those seen in the
 /// oldest clone, are used (longest first, at most max_update_features), then the oldest clone is
 /// dropped (its remaining observations are discarded). An observation is used once.
@@ -55,6 +56,7 @@ struct SUkfLgStats {
   std::uint64_t imu_out_of_order = 0;   ///< samples not newer than the previous one: ignored
   std::uint64_t frames = 0;             ///< feature frames received (addFrame or addLandmarks)
   std::uint64_t frames_processed = 0;   ///< clones added
+  std::uint64_t frames_skipped = 0;     ///< between two frame_stride frames: no clone, no update
   std::uint64_t frames_late = 0;        ///< older than the filter time, out of order, or overflow: dropped
   std::uint64_t frames_invalid = 0;     ///< without valid intrinsics: dropped
   std::uint64_t updates = 0;            ///< updates that used at least one feature
@@ -123,6 +125,7 @@ class SUkfLg final : public Estimator {
   EstimatorStatus status_;
   SUkfLgStats stats_;
   std::uint64_t next_clone_id_ = 1;
+  std::uint64_t frames_seen_ = 0;  ///< valid frames in time since reset() (frame_stride)
   FeatureFrame last_features_;  ///< the newest frame fed (lastFeatures())
   bool have_last_ = false;
 };
