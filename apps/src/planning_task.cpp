@@ -32,6 +32,16 @@ MapPtr PlanningTask::predictedMap(const EstimateMsg& estimate, core::TimeNs t_no
                                      ++predicted_seq_);
 }
 
+MapPtr PlanningTask::withGoalFree(MapPtr map) const {
+  const double r = o_.nmpc.goal_free_radius_m;
+  const Eigen::Vector2d goal = o_.goal_W.head<2>();
+  if (!(r > 0.0) || !o_.observed_map || !planning::anyUnknownWithin(map->grid(), goal, r)) return map;
+  // The field is built on first use, in this task: most cycles of the frontier methods plan on
+  // the known-space field instead.
+  return mapping::MapSnapshot::build(planning::withVehicleFootprint(map->grid(), goal, r), map->unknownPolicy(),
+                                     map->tSampleNs(), map->seq(), mapping::FieldBuild::kOnFirstUse);
+}
+
 std::shared_ptr<PlanRecord> PlanningTask::record(const planning::PlanResult& result, const EstimateMsg& est,
                                                  double map_age_s) const {
   auto rec = std::make_shared<PlanRecord>();
@@ -98,7 +108,7 @@ void PlanningTask::step(core::TimeNs t_release_ns) {
   ++cycle_;
   t_last_release_ns_ = t_release_ns;
   MapPtr map;
-  if (ports_.map.tryRead(map) && map) map_ = std::move(map);
+  if (ports_.map.tryRead(map) && map) map_ = withGoalFree(std::move(map));
   const auto est = ports_.estimate.read();
   if (!map_ || est.generation == 0 || !est.value.valid) return;
 

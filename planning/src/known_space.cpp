@@ -23,6 +23,21 @@ mapping::OccupancyGrid2D withVehicleFootprint(const mapping::OccupancyGrid2D& gr
   return out;
 }
 
+bool anyUnknownWithin(const mapping::OccupancyGrid2D& grid, const Eigen::Vector2d& p_W, double radius_m) {
+  if (grid.empty() || !(radius_m > 0.0)) return false;
+  const mapping::CellIndex c = grid.worldToCell(p_W);
+  const int r = static_cast<int>(std::ceil(radius_m / grid.resolution()));
+  const double r2 = radius_m * radius_m;
+  for (int dr = -r; dr <= r; ++dr) {
+    for (int dc = -r; dc <= r; ++dc) {
+      const mapping::CellIndex q{c.col + dc, c.row + dr};
+      if (!grid.contains(q) || grid.at(q) != mapping::CellState::kUnknown) continue;
+      if ((grid.cellCenter(q) - p_W).squaredNorm() <= r2) return true;
+    }
+  }
+  return false;
+}
+
 mapping::OccupancyGrid2D withFreeDilation(const mapping::OccupancyGrid2D& grid, double dilation_m) {
   mapping::OccupancyGrid2D out = grid;
   if (grid.empty() || !(dilation_m > 0.0)) return out;

@@ -108,6 +108,7 @@ NmpcOptions NmpcOptions::fromConfig(const core::ConfigNode& planner, const core:
   o.known_space_footprint_m =
       planner.getNumber("known_space_footprint_m", d.known_space_footprint_m, 0.0, 5.0);
   o.known_space_dilation_m = planner.getNumber("known_space_dilation_m", d.known_space_dilation_m, 0.0, 5.0);
+  o.goal_free_radius_m = planner.getNumber("goal_free_radius_m", d.goal_free_radius_m, 0.0, 10.0);
   o.known_space_dilation_open_m =
       planner.getNumber("known_space_dilation_open_m", d.known_space_dilation_open_m, 0.0, 100.0);
   o.rrt_attempts = static_cast<int>(planner.getInt("rrt_attempts", d.rrt_attempts, 1, 64));
@@ -123,8 +124,9 @@ std::string NmpcOptions::describe() const {
   std::ostringstream os;
   os << geometry.describe() << transcription.describe() << tvlqr.describe() << "nmpc: latency " << latency_s
      << " s, control period " << control_period_s << " s, RRT path reuse " << (reuse_rrt_path ? "on" : "off")
-     << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", known space " << (known_space ? "on" : "off") << " (footprint " << known_space_footprint_m << " m, dilation " << known_space_dilation_m << " m beyond " << known_space_dilation_open_m << " m of walls)"
-     << ", frontier choice " << (frontier_cost_choice ? "cost" : "rrt")
+     << ", RRT attempts " << rrt_attempts << " (unknown weight " << rrt_unknown_weight << ")" << ", known space " << (known_space ? "on" : "off") << " (footprint " << known_space_footprint_m << " m, dilation " << known_space_dilation_m << " m beyond " << known_space_dilation_open_m << " m of walls)";
+  if (goal_free_radius_m > 0.0) os << ", goal free radius " << goal_free_radius_m << " m";
+  os << ", frontier choice " << (frontier_cost_choice ? "cost" : "rrt")
      << ", recovery " << (recovery ? "box " + formatStateBox(recovery_final_box) : std::string("off"))
      << ", cycle budget ";
   if (cycle_budget_ms > 0.0) {

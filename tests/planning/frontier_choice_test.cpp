@@ -189,6 +189,39 @@ TEST(KnownSpace, DilationOpensAShadowNarrowerThanTwiceItAndNotAWideOne) {
   EXPECT_EQ(d.at(d.worldToCell(P(12.5, 5.0))), CellState::kFree);      // its edge
 }
 
+TEST(KnownSpace, AFreeDiscAtTheGoalMakesItReachableOnceTheMapTouchesTheDisc) {
+  // planner.goal_free_radius_m: the corridor is seen free to x = 20; the goal lies 1 m beyond,
+  // in unknown space. As seen, the chooser heads for the far end's frontier; with the 1.5 m disc
+  // around the goal set free, the goal is reachable through free space and needs no frontier.
+  const OccupancyGrid2D g = seenCorridor(false);
+  const P goal(21.0, 9.6);
+  EXPECT_TRUE(anyUnknownWithin(g, goal, 1.5));
+  EXPECT_FALSE(anyUnknownWithin(g, P(10.0, 9.6), 1.5));  // inside the seen corridor
+  EXPECT_FALSE(anyUnknownWithin(g, goal, 0.0));
+  FrontierChooser chooser;
+  const Scene seen(g);
+  const auto as_seen = chooser.choose(seen.grid, seen.field, seen.frontiers, kVehicle, kEast, goal);
+  ASSERT_TRUE(as_seen);
+  EXPECT_NEAR(as_seen->target_W.x(), 19.95, 0.2);
+
+  const OccupancyGrid2D carved = withVehicleFootprint(g, goal, 1.5);
+  EXPECT_FALSE(anyUnknownWithin(carved, goal, 1.5));
+  EXPECT_EQ(carved.at(carved.worldToCell(P(22.4, 9.6))), CellState::kFree);
+  EXPECT_EQ(carved.at(carved.worldToCell(P(22.7, 9.6))), CellState::kUnknown);
+  chooser.reset();
+  const Scene with_disc(carved);
+  EXPECT_FALSE(chooser.choose(with_disc.grid, with_disc.field, with_disc.frontiers, kVehicle, kEast, goal));
+
+  // The key: off by default, validated.
+  const core::ConfigNode control = core::ConfigNode::parse("{}", "test");
+  EXPECT_DOUBLE_EQ(NmpcOptions().goal_free_radius_m, 0.0);
+  EXPECT_DOUBLE_EQ(
+      NmpcOptions::fromConfig(core::ConfigNode::parse("{goal_free_radius_m: 1.5}", "test"), control).goal_free_radius_m,
+      1.5);
+  EXPECT_THROW((void)NmpcOptions::fromConfig(core::ConfigNode::parse("{goal_free_radius_m: -1}", "test"), control),
+               core::ConfigError);
+}
+
 TEST(KnownSpace, DilationIsAPlannerKeyOffByDefaultOnlyInOpenSpaceAndValidated) {
   const core::ConfigNode control = core::ConfigNode::parse("{}", "test");
   EXPECT_DOUBLE_EQ(NmpcOptions::fromConfig(core::ConfigNode::parse("{}", "test"), control).known_space_dilation_m, 0.0);

@@ -81,6 +81,9 @@ class PlanningTask final : public middleware::Task {
  private:
   /// The planning map for this cycle: the current snapshot or its prediction.
   [[nodiscard]] MapPtr predictedMap(const EstimateMsg& estimate, core::TimeNs t_now_ns);
+  /// `map` with the unknown cells within planner.goal_free_radius_m of the goal set free (an
+  /// observed map only; `map` itself when the option is off or nothing would change).
+  [[nodiscard]] MapPtr withGoalFree(MapPtr map) const;
   /// What the cycle did, for telemetry.
   [[nodiscard]] std::shared_ptr<PlanRecord> record(const planning::PlanResult& result, const EstimateMsg& est,
                                                     double map_age_s) const;

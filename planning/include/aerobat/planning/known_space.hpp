@@ -28,6 +28,11 @@ namespace aerobat::planning {
 [[nodiscard]] mapping::OccupancyGrid2D withVehicleFootprint(const mapping::OccupancyGrid2D& grid,
                                                             const Eigen::Vector2d& p_vehicle_W, double footprint_m);
 
+/// Whether any cell within `radius_m` of `p_W` is unknown (withVehicleFootprint would change
+/// the grid there).
+[[nodiscard]] bool anyUnknownWithin(const mapping::OccupancyGrid2D& grid, const Eigen::Vector2d& p_W,
+                                    double radius_m);
+
 /// `grid` with the unknown cells within `dilation_m` of a known free cell set free (free and
 /// occupied cells are kept as they are).
 [[nodiscard]] mapping::OccupancyGrid2D withFreeDilation(const mapping::OccupancyGrid2D& grid, double dilation_m);

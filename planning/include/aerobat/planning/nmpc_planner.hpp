@@ -111,6 +111,12 @@ struct NmpcOptions {
   /// planner.known_space_footprint_m: unknown cells this close to the vehicle count as free
   /// in the known-space field (see known_space.hpp).
   double known_space_footprint_m = 0.8;
+  /// planner.goal_free_radius_m (0: off): in an observed map the planning task counts the
+  /// unknown cells this close to the goal as free, before the frontier search, the chooser and
+  /// the known-space field see the map. The goal is free space by the mission's definition;
+  /// the goal becomes reachable (the horizon the goal) once the map reaches the disc, that much
+  /// earlier (docs/results.md, the goal approach).
+  double goal_free_radius_m = 0.0;
   /// planner.known_space_dilation_m (0: off): unknown cells within this distance of a known
   /// free cell count as free in the known-space field (known_space.hpp, withFreeDilation).
   /// With a 60° fan an open room is seen as a wedge with shadows behind its pillars, and with
