@@ -6,25 +6,13 @@
 
 namespace aerobat::planning {
 
-mapping::OccupancyGrid2D withVehicleFootprint(const mapping::OccupancyGrid2D& grid,
-                                              const Eigen::Vector2d& p_vehicle_W, double footprint_m) {
-  mapping::OccupancyGrid2D out = grid;
-  if (grid.empty() || !(footprint_m > 0.0)) return out;
-  const mapping::CellIndex c = grid.worldToCell(p_vehicle_W);
-  const int r = static_cast<int>(std::ceil(footprint_m / grid.resolution()));
-  const double r2 = footprint_m * footprint_m;
-  for (int dr = -r; dr <= r; ++dr) {
-    for (int dc = -r; dc <= r; ++dc) {
-      const mapping::CellIndex q{c.col + dc, c.row + dr};
-      if (!grid.contains(q) || grid.at(q) != mapping::CellState::kUnknown) continue;
-      if ((grid.cellCenter(q) - p_vehicle_W).squaredNorm() <= r2) out.set(q, mapping::CellState::kFree);
-    }
-  }
-  return out;
-}
+namespace {
 
-bool anyUnknownWithin(const mapping::OccupancyGrid2D& grid, const Eigen::Vector2d& p_W, double radius_m) {
-  if (grid.empty() || !(radius_m > 0.0)) return false;
+/// Call fn(cell) for each unknown cell of `grid` within `radius_m` of `p_W` (rows, then
+/// columns, in increasing order) until fn returns false.
+template <typename Fn>
+void forEachUnknownWithin(const mapping::OccupancyGrid2D& grid, const Eigen::Vector2d& p_W, double radius_m, Fn&& fn) {
+  if (grid.empty() || !(radius_m > 0.0)) return;
   const mapping::CellIndex c = grid.worldToCell(p_W);
   const int r = static_cast<int>(std::ceil(radius_m / grid.resolution()));
   const double r2 = radius_m * radius_m;
@@ -32,10 +20,30 @@ bool anyUnknownWithin(const mapping::OccupancyGrid2D& grid, const Eigen::Vector2
     for (int dc = -r; dc <= r; ++dc) {
       const mapping::CellIndex q{c.col + dc, c.row + dr};
       if (!grid.contains(q) || grid.at(q) != mapping::CellState::kUnknown) continue;
-      if ((grid.cellCenter(q) - p_W).squaredNorm() <= r2) return true;
+      if ((grid.cellCenter(q) - p_W).squaredNorm() <= r2 && !fn(q)) return;
     }
   }
-  return false;
+}
+
+}  // namespace
+
+mapping::OccupancyGrid2D withVehicleFootprint(const mapping::OccupancyGrid2D& grid,
+                                              const Eigen::Vector2d& p_vehicle_W, double footprint_m) {
+  mapping::OccupancyGrid2D out = grid;
+  forEachUnknownWithin(grid, p_vehicle_W, footprint_m, [&](const mapping::CellIndex& q) {
+    out.set(q, mapping::CellState::kFree);
+    return true;
+  });
+  return out;
+}
+
+bool anyUnknownWithin(const mapping::OccupancyGrid2D& grid, const Eigen::Vector2d& p_W, double radius_m) {
+  bool any = false;
+  forEachUnknownWithin(grid, p_W, radius_m, [&](const mapping::CellIndex&) {
+    any = true;
+    return false;
+  });
+  return any;
 }
 
 mapping::OccupancyGrid2D withFreeDilation(const mapping::OccupancyGrid2D& grid, double dilation_m) {
