@@ -18,10 +18,10 @@
 /// samples (IMU block of the covariance included), refreshed after every update.
 ///
 /// Sliding window and marginalisation: one clone per frame (per frame_stride frames), at most
-/// `window` clones. At each
-/// frame the features whose track ended, and -- when the window is full -- those seen in the
-/// oldest clone, are used (longest first, at most max_update_features), then the oldest clone is
-/// dropped (its remaining observations are discarded). An observation is used once.
+/// `window` clones. At each clone the features whose track ended, and -- when the window is
+/// full -- those seen in the oldest clone, are used (longest first, at most
+/// max_update_features), then the oldest clone is dropped (its remaining observations are
+/// discarded). An observation is used once.
 ///
 /// Camera model: the gimballed rig of stereo_camera_model.hpp (camera at the body position,
 /// level, heading = yaw of R_BtoW); clones are body poses. UKF-LG parameters: sigma points per
