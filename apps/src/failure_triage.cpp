@@ -237,32 +237,31 @@ Triage triageRun(const fs::path& run_dir, const sim::World* world, const TriageO
   // The floor or the ceiling, when the vehicle ended nearer to one of them than to any wall.
   const double z = cell(traj, last, "true_z");
   const double to_wall = world->signedDistance(t.where_W.x(), t.where_W.y());
-  if (std::isfinite(z) && std::min(z, world->wallHeight() - z) < to_wall) {
-    t.failure = FailureClass::kCollisionFloorCeiling;
-    const bool floor = z < 0.5 * world->wallHeight();
-    why << "collided with the " << (floor ? "floor" : "ceiling") << " at z = " << z << " m, "
-        << (floor ? z : world->wallHeight() - z) << " m from it and " << to_wall << " m from the nearest wall";
-    if (closest <= o.past_goal_m) why << ", after passing " << closest << " m from the goal";
-    if (infeasible > 0) why << ", after " << infeasible << " planning cycles without a feasible plan";
-    t.detail = why.str();
-    return t;
-  }
-  if (closest <= o.past_goal_m) {
+  const bool floor_or_ceiling = std::isfinite(z) && std::min(z, world->wallHeight() - z) < to_wall;
+  if (!floor_or_ceiling && closest <= o.past_goal_m) {
     t.failure = FailureClass::kCollisionPastGoal;
     why << "collided after passing " << closest << " m from the goal";
     t.detail = why.str();
     return t;
   }
-  why << "collided at (" << t.where_W.x() << ", " << t.where_W.y() << ")";
-  if (widerThanCorridor(*world, t.where_W, o)) {
-    t.failure = FailureClass::kCollisionRoom;
-    why << " in open space wider than a corridor";
-  } else if (nearCorner(*world, t.where_W, o)) {
-    t.failure = FailureClass::kCollisionCorner;
-    why << " near a corner or junction";
+  if (floor_or_ceiling) {
+    t.failure = FailureClass::kCollisionFloorCeiling;
+    const bool floor = z < 0.5 * world->wallHeight();
+    why << "collided with the " << (floor ? "floor" : "ceiling") << " at z = " << z << " m, "
+        << (floor ? z : world->wallHeight() - z) << " m from it and " << to_wall << " m from the nearest wall";
+    if (closest <= o.past_goal_m) why << ", after passing " << closest << " m from the goal";
   } else {
-    t.failure = FailureClass::kCollisionElsewhere;
-    why << " between parallel walls";
+    why << "collided at (" << t.where_W.x() << ", " << t.where_W.y() << ")";
+    if (widerThanCorridor(*world, t.where_W, o)) {
+      t.failure = FailureClass::kCollisionRoom;
+      why << " in open space wider than a corridor";
+    } else if (nearCorner(*world, t.where_W, o)) {
+      t.failure = FailureClass::kCollisionCorner;
+      why << " near a corner or junction";
+    } else {
+      t.failure = FailureClass::kCollisionElsewhere;
+      why << " between parallel walls";
+    }
   }
   if (infeasible > 0) why << ", after " << infeasible << " planning cycles without a feasible plan";
   t.detail = why.str();
